@@ -1,0 +1,35 @@
+"""Ground truth from the renderer, for evaluation only: nothing in a tree may read it.
+
+The true occlusion relation of two bodies compares the segmentation buffer of the scene with
+their amodal masks (each body rendered alone): in the overlap of the two amodal masks, which
+body does the camera actually see?
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from perception.hierarchy import Relation
+
+
+def true_relation(body_id_image: np.ndarray, body_a: int, mask_a: np.ndarray, body_b: int,
+                  mask_b: np.ndarray, min_visible_px: int = 3) -> Relation | None:
+    """The relation the segmentation buffer gives, or None when it cannot say.
+
+    body_id_image: HxW body ids of the scene render; mask_a, mask_b: the amodal masks.
+    A body counts as seen in the overlap when at least ``min_visible_px`` overlap pixels show it,
+    so a single rasterisation-edge pixel does not make a pair mutual. None: the overlap exists
+    but a third body hides all of it.
+    """
+    overlap = mask_a & mask_b
+    if not overlap.any():
+        return Relation.INDEPENDENT
+    seen_a = np.count_nonzero(overlap & (body_id_image == body_a)) >= min_visible_px
+    seen_b = np.count_nonzero(overlap & (body_id_image == body_b)) >= min_visible_px
+    if seen_a and seen_b:
+        return Relation.MUTUAL
+    if seen_a:
+        return Relation.ONE_WAY_UP
+    if seen_b:
+        return Relation.ONE_WAY_DOWN
+    return None
