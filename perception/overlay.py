@@ -42,17 +42,23 @@ def draw_votes(image: np.ndarray, result: HierarchyResult, opacity: float = 0.65
 
 
 def check_picture(image: np.ndarray, view_a: ObjectView, view_b: ObjectView,
-                  result: HierarchyResult, title: str = "", scale: int = 2) -> np.ndarray:
+                  result: HierarchyResult, title: str = "", scale: int = 2,
+                  focus_padding_px: int | None = None) -> np.ndarray:
     """Side by side: regions on the frame | votes on the frame, with the verdict and a legend.
 
-    Returns an RGB uint8 image ``scale`` times the frame's size per panel, plus a text band.
+    focus_padding_px: if given, both panels show only the two regions' bounding box grown by
+    this much. Returns an RGB uint8 image, ``scale`` pixels per frame pixel, plus a text band.
     """
-    height, width = image.shape[:2]
     panels = [draw_regions(image, view_a, view_b), draw_votes(image, result)]
+    if focus_padding_px is not None:
+        rows, cols = np.nonzero(view_a.mask | view_b.mask)
+        top, left = max(rows.min() - focus_padding_px, 0), max(cols.min() - focus_padding_px, 0)
+        bottom, right = rows.max() + focus_padding_px + 1, cols.max() + focus_padding_px + 1
+        panels = [panel[top:bottom, left:right] for panel in panels]
+    height, width = panels[0].shape[:2]
     panels = [cv2.resize(p, (width * scale, height * scale), interpolation=cv2.INTER_NEAREST)
               for p in panels]
-    band_px = 54
-    band = np.full((band_px, 2 * width * scale, 3), 255, np.uint8)
+    band = np.full((54, max(2 * width * scale, 640), 3), 255, np.uint8)
     verdict = (f"S = {result.relation.value}   votes A {result.votes_a_px} px, "
                f"B {result.votes_b_px} px, overlap {result.overlap_px} px"
                + ("" if result.conclusive else "   (inconclusive)"))
@@ -67,7 +73,10 @@ def check_picture(image: np.ndarray, view_a: ObjectView, view_b: ObjectView,
         x += 24 + 8 * len(name)
     cv2.putText(panels[0], "A", (6, 20), cv2.FONT_HERSHEY_SIMPLEX, 0.6, CONTOUR_A_RGB, 2)
     cv2.putText(panels[0], "B", (26, 20), cv2.FONT_HERSHEY_SIMPLEX, 0.6, CONTOUR_B_RGB, 2)
-    return np.vstack([np.hstack(panels), band])
+    top = np.hstack(panels)
+    if top.shape[1] < band.shape[1]:
+        top = np.hstack([top, np.full((top.shape[0], band.shape[1] - top.shape[1], 3), 255, np.uint8)])
+    return np.vstack([top, band])
 
 
 def write_png(path: str, image_rgb: np.ndarray) -> None:

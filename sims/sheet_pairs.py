@@ -33,6 +33,10 @@ _TEMPLATE_LIGHT = Light(direction_world=(-0.5, 0.3, 1.0), colour_rgb=(1.0, 0.92,
                         ambient=0.5, diffuse=0.45, specular=0.05)
 
 
+# Nearly normal to the table, as the paper chose its eye direction; a 0.15 m sheet spans ~90 px.
+SHEET_CAMERA = CameraSpec(eye_world=(0.0, -0.04, 0.6))
+
+
 @dataclass(frozen=True)
 class Perturbations:
     """What a real camera and tracker do to the estimator's input.
@@ -74,7 +78,7 @@ class SheetPairCase:
 class SheetPairRenderer:
     """Owns one DIRECT PyBullet client and a folder for textures; use as a context manager."""
 
-    def __init__(self, camera: CameraSpec = CameraSpec()) -> None:
+    def __init__(self, camera: CameraSpec = SHEET_CAMERA) -> None:
         self.camera = camera
         self._client = pybullet.connect(pybullet.DIRECT)
         self._textures = tempfile.TemporaryDirectory(prefix="sheet-textures-")
@@ -106,8 +110,9 @@ class SheetPairRenderer:
         template_light = perturbations.template_light or Light()
         view_a = render_alone(self._client, self.camera, body_a, template_light)
         view_b = render_alone(self._client, self.camera, body_b, template_light)
-        if perturbations.occluder:
-            self._add_occluder(rng, view_a.mask & view_b.mask)
+        overlap = view_a.mask & view_b.mask
+        if perturbations.occluder and overlap.any():
+            self._add_occluder(rng, overlap)
         frame = render(self._client, self.camera)
         truth = true_relation(frame.body_id, body_a, view_a.mask, body_b, view_b.mask)
 
@@ -212,16 +217,12 @@ class SheetPairRenderer:
     def _add_occluder(self, rng: np.random.Generator, overlap: np.ndarray) -> None:
         """A grey bar above the sheets, hiding part of their overlap as an arm would."""
         rows, cols = np.nonzero(overlap)
-        if rows.size == 0:
-            u, v = self.camera.width_px / 2, self.camera.height_px / 2
-        else:
-            u, v = cols.mean(), rows.mean()
         camera = self.camera.pinhole()
-        origin, direction = camera.ray_world(np.array([u, v]))
+        origin, direction = camera.ray_world(np.array([cols.mean(), rows.mean()]))
         height_m = 0.06
         point = origin + direction * (height_m - origin[2]) / direction[2]
         metres_per_px = origin[2] / camera.fy_px
-        overlap_radius_m = np.sqrt(max(rows.size, 1) / np.pi) * metres_per_px
+        overlap_radius_m = np.sqrt(rows.size / np.pi) * metres_per_px
         point[:2] += rng.uniform(-0.8, 0.8, size=2) * overlap_radius_m
         # A bar narrower than the overlap: it hides part of it, as an arm reaching across does.
         half = (rng.uniform(0.06, 0.1), rng.uniform(0.15, 0.4) * overlap_radius_m, 0.01)

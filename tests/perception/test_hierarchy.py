@@ -1,0 +1,221 @@
+"""The hierarchy estimator on synthetic frames: the four relations, each robustness case on its
+own, the evidence it reports, and the errors bad input gets."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from perception.hierarchy import (HierarchyParams, ObjectView, PixelLabel, Relation,
+                                  estimate_hierarchy)
+from tests.perception.synthetic import (ARM_RGB, GREEN_RGB, RED_RGB, compose, flat_view,
+                                        rectangle, shifted, striped_view, with_noise)
+
+RED_SHEET = flat_view(rectangle(20, 80, 20, 100), RED_RGB)
+GREEN_SHEET = flat_view(rectangle(50, 110, 60, 140), GREEN_RGB)
+
+
+def file_in_folder() -> tuple[np.ndarray, ObjectView, ObjectView]:
+    """Red file A half inside green folder B: B's front covers A's lower part, A covers B's lip."""
+    folder_back = flat_view(rectangle(50, 110, 40, 140), GREEN_RGB)
+    folder_front = flat_view(rectangle(65, 110, 40, 140), GREEN_RGB)
+    file_a = flat_view(rectangle(20, 90, 60, 120), RED_RGB)
+    image = compose(folder_back, file_a, folder_front)
+    return image, file_a, folder_back
+
+
+@pytest.mark.parametrize("paint_order, expected", [
+    ((GREEN_SHEET, RED_SHEET), Relation.ONE_WAY_UP),
+    ((RED_SHEET, GREEN_SHEET), Relation.ONE_WAY_DOWN),
+])
+def test_one_way_relation_follows_which_sheet_is_painted_last(paint_order, expected):
+    result = estimate_hierarchy(compose(*paint_order), RED_SHEET, GREEN_SHEET)
+    assert result.relation is expected
+    assert result.conclusive
+
+
+def test_disjoint_regions_are_independent_without_reading_pixels():
+    apart = flat_view(rectangle(90, 115, 110, 155), GREEN_RGB)
+    result = estimate_hierarchy(compose(RED_SHEET, apart), RED_SHEET, apart)
+    assert result.relation is Relation.INDEPENDENT
+    assert result.overlap_px == 0 and result.labels is None
+
+
+def test_file_half_inside_folder_is_mutual():
+    image, file_a, folder_b = file_in_folder()
+    result = estimate_hierarchy(image, file_a, folder_b)
+    assert result.relation is Relation.MUTUAL
+    assert result.votes_a_px > 0 and result.votes_b_px > 0
+
+
+def test_swapping_the_pair_swaps_up_and_down():
+    image = compose(GREEN_SHEET, RED_SHEET)
+    assert estimate_hierarchy(image, GREEN_SHEET, RED_SHEET).relation is Relation.ONE_WAY_DOWN
+
+
+def test_every_overlap_pixel_is_either_a_vote_or_ignored_with_a_reason():
+    image, file_a, folder_b = file_in_folder()
+    image = with_noise(image, np.random.default_rng(0), 8.0)
+    result = estimate_hierarchy(image, file_a, folder_b)
+    assert result.overlap_px == np.count_nonzero(file_a.mask & folder_b.mask)
+    assert result.votes_a_px + result.votes_b_px + sum(result.ignored_px.values()) == result.overlap_px
+    labels = result.label_image(image.shape[:2])
+    assert np.count_nonzero(labels == PixelLabel.VOTE_A) == result.votes_a_px
+    assert not np.any(labels[~(file_a.mask & folder_b.mask)])
+
+
+def test_contact_along_an_edge_within_the_margin_is_independent():
+    touching = flat_view(rectangle(20, 80, 98, 150), GREEN_RGB)  # 2 px of overlap
+    result = estimate_hierarchy(compose(RED_SHEET, touching), RED_SHEET, touching)
+    assert result.overlap_px > 0
+    assert result.relation is Relation.INDEPENDENT
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_sensor_noise_of_sigma_8_keeps_one_way(seed):
+    rng = np.random.default_rng(seed)
+    image = with_noise(compose(GREEN_SHEET, RED_SHEET), rng, 8.0)
+    assert estimate_hierarchy(image, RED_SHEET, GREEN_SHEET).relation is Relation.ONE_WAY_UP
+
+
+def test_literal_every_pixel_rule_breaks_where_ours_holds():
+    """The motivation, checked: with regions 2 px off, some overlap pixel shows the hidden sheet,
+    so the paper's 'for all p' rule cannot call the pair one-way."""
+    image = compose(GREEN_SHEET, RED_SHEET)
+    a, b = shifted(RED_SHEET, 2, 2), shifted(GREEN_SHEET, -2, -2)
+    overlap = a.mask & b.mask
+    pixels = image[overlap].astype(int)
+    nearer_b = (np.abs(pixels - b.appearance[overlap]).sum(1)
+                < np.abs(pixels - a.appearance[overlap]).sum(1))
+    assert nearer_b.any()
+    assert estimate_hierarchy(image, a, b).relation is Relation.ONE_WAY_UP
+
+
+@pytest.mark.parametrize("gain_rgb", [(0.7, 0.7, 0.7), (1.3, 1.2, 1.1), (1.0, 0.85, 0.7)])
+def test_scene_lit_differently_from_templates_keeps_mutual(gain_rgb):
+    image, file_a, folder_b = file_in_folder()
+    relit = np.clip(image * np.array(gain_rgb), 0, 255).astype(np.uint8)
+    result = estimate_hierarchy(relit, file_a, folder_b)
+    assert result.relation is Relation.MUTUAL
+    np.testing.assert_allclose(result.gain_a, gain_rgb, atol=0.05)
+
+
+def test_without_light_gain_the_relit_scene_would_not_match():
+    """A strong cast with no gain fitting: pixels fall outside match_tolerance and stop voting."""
+    image = compose(GREEN_SHEET, RED_SHEET)
+    relit = np.clip(image * np.array([0.6, 0.6, 0.6]), 0, 255).astype(np.uint8)
+    fitted = estimate_hierarchy(relit, RED_SHEET, GREEN_SHEET)
+    unfitted = estimate_hierarchy(relit, RED_SHEET, GREEN_SHEET,
+                                  HierarchyParams(gain_limits=(1.0, 1.0), match_tolerance=60.0))
+    assert fitted.relation is Relation.ONE_WAY_UP and fitted.votes_a_px == fitted.usable_px
+    assert unfitted.votes_a_px < fitted.votes_a_px / 2
+
+
+@pytest.mark.parametrize("dy_a, dx_a, dy_b, dx_b", [(2, 2, -2, -2), (-2, 1, 2, -1), (0, -2, 0, 2)])
+def test_masks_misregistered_by_2_px_keep_one_way(dy_a, dx_a, dy_b, dx_b):
+    image = compose(GREEN_SHEET, RED_SHEET)
+    result = estimate_hierarchy(image, shifted(RED_SHEET, dy_a, dx_a), shifted(GREEN_SHEET, dy_b, dx_b))
+    assert result.relation is Relation.ONE_WAY_UP
+    assert result.votes_b_px == 0
+
+
+def test_misregistered_masks_without_a_margin_let_the_hidden_sheet_vote():
+    image = compose(GREEN_SHEET, RED_SHEET)
+    a, b = shifted(RED_SHEET, 2, 2), shifted(GREEN_SHEET, -2, -2)
+    strict = HierarchyParams(boundary_margin_px=0, coherence_px=1, min_side_votes_px=1)
+    assert estimate_hierarchy(image, a, b, strict).relation is Relation.MUTUAL
+    assert estimate_hierarchy(image, a, b).relation is Relation.ONE_WAY_UP
+
+
+@pytest.mark.parametrize("dx", [-2, -1, 1, 2])
+def test_textured_sheets_misregistered_keep_one_way_down(dx):
+    striped_red = striped_view(RED_SHEET.mask, RED_RGB, period_px=6)
+    striped_green = striped_view(GREEN_SHEET.mask, GREEN_RGB, period_px=10)
+    image = compose(striped_red, striped_green)
+    result = estimate_hierarchy(image, shifted(striped_red, 0, dx), shifted(striped_green, 0, -dx))
+    assert result.relation is Relation.ONE_WAY_DOWN
+
+
+def test_third_object_over_the_overlap_does_not_vote():
+    image, file_a, folder_b = file_in_folder()
+    arm = rectangle(70, 100, 70, 150)
+    image[arm] = ARM_RGB
+    result = estimate_hierarchy(image, file_a, folder_b)
+    labels = result.label_image(image.shape[:2])
+    hidden = arm & file_a.mask & folder_b.mask
+    assert result.relation is Relation.MUTUAL
+    assert result.ignored_px["neither"] > 0
+    assert not np.any(np.isin(labels[hidden], [PixelLabel.VOTE_A, PixelLabel.VOTE_B]))
+
+
+def test_pixels_where_the_templates_look_alike_do_not_vote():
+    """B is red where it overlaps A, so those pixels cannot tell; its green part decides."""
+    mixed_b = flat_view(GREEN_SHEET.mask, GREEN_RGB)
+    mixed_b.appearance[50:80, 60:100] = RED_RGB
+    image = compose(RED_SHEET, mixed_b)
+    result = estimate_hierarchy(image, RED_SHEET, mixed_b)
+    assert result.ignored_px["alike"] > 0
+    labels = result.label_image(image.shape[:2])
+    assert not np.any(np.isin(labels[50:80, 60:100], [PixelLabel.VOTE_A, PixelLabel.VOTE_B]))
+
+
+def test_isolated_votes_are_incoherent_and_do_not_make_mutual():
+    image = compose(GREEN_SHEET, RED_SHEET)
+    rng = np.random.default_rng(3)
+    overlap = np.argwhere(RED_SHEET.mask & GREEN_SHEET.mask)
+    for y, x in overlap[rng.choice(len(overlap), 12, replace=False)]:
+        image[y, x] = GREEN_RGB  # dead pixels showing the hidden colour
+    result = estimate_hierarchy(image, RED_SHEET, GREEN_SHEET)
+    assert result.relation is Relation.ONE_WAY_UP
+    assert result.ignored_px["incoherent"] > 0
+
+
+def test_fully_hidden_overlap_is_inconclusive():
+    image = compose(GREEN_SHEET, RED_SHEET)
+    image[RED_SHEET.mask & GREEN_SHEET.mask] = ARM_RGB
+    result = estimate_hierarchy(image, RED_SHEET, GREEN_SHEET)
+    assert not result.conclusive
+    assert result.votes_a_px == result.votes_b_px == 0
+
+
+# --- bad input -------------------------------------------------------------------------------
+
+def test_wrong_image_dtype_names_image():
+    with pytest.raises(ValueError, match="image must be an HxWx3 uint8"):
+        estimate_hierarchy(compose(RED_SHEET).astype(np.float32), RED_SHEET, GREEN_SHEET)
+
+
+def test_empty_mask_names_the_view():
+    empty = flat_view(np.zeros_like(RED_SHEET.mask), RED_RGB)
+    with pytest.raises(ValueError, match=r"view_b\.mask is empty"):
+        estimate_hierarchy(compose(RED_SHEET), RED_SHEET, empty)
+
+
+def test_mask_of_another_shape_names_the_view():
+    small = ObjectView(mask=RED_SHEET.mask[:-1], appearance=RED_SHEET.appearance)
+    with pytest.raises(ValueError, match=r"view_a\.mask must be a 120x160 bool"):
+        estimate_hierarchy(compose(RED_SHEET), small, GREEN_SHEET)
+
+
+def test_integer_mask_names_the_view():
+    as_int = ObjectView(mask=RED_SHEET.mask.astype(np.uint8), appearance=RED_SHEET.appearance)
+    with pytest.raises(ValueError, match=r"view_a\.mask must be a 120x160 bool"):
+        estimate_hierarchy(compose(RED_SHEET), as_int, GREEN_SHEET)
+
+
+def test_appearance_of_another_shape_names_the_view():
+    grey = ObjectView(mask=GREEN_SHEET.mask, appearance=GREEN_SHEET.appearance[..., 0])
+    with pytest.raises(ValueError, match=r"view_b\.appearance must be a 120x160x3 uint8"):
+        estimate_hierarchy(compose(RED_SHEET), RED_SHEET, grey)
+
+
+@pytest.mark.parametrize("change, message", [
+    ({"boundary_margin_px": -1}, "boundary_margin_px must be a non-negative int"),
+    ({"match_tolerance": 300.0}, r"match_tolerance must be in \[0, 255\]"),
+    ({"match_tolerance": 200.0, "vote_margin": 80.0}, "must be at most 255"),
+    ({"gain_limits": (1.2, 2.0)}, "gain_limits must satisfy"),
+    ({"min_side_fraction": 1.5}, r"min_side_fraction must be in \[0, 1\]"),
+])
+def test_invalid_params_are_refused_with_the_name(change, message):
+    with pytest.raises(ValueError, match=message):
+        dataclasses.replace(HierarchyParams(), **change)
