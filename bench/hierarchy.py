@@ -1,0 +1,137 @@
+"""Benchmark of the hierarchy estimator: speed against one plain numpy pass, and accuracy.
+
+    python bench/hierarchy.py [--cases-per-relation N] [--seed S] [--repeats R]
+
+Speed: one estimate on a 640x480 render with a large overlap, against
+``np.abs(image.astype(np.int16) - appearance).sum(-1)`` over the same frame, timed alternately in
+the same run; the ratio is what counts. Accuracy: rendered two-sheet scenes with every
+perturbation together (noise sigma 8, templates under another light, templates up to 2 px off,
+textures, an arm over the overlap), at two camera heights, against the truth from the
+segmentation buffer, beside the paper's literal per-pixel Eq. 7. The last line is JSON.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import time
+
+import numpy as np
+
+from perception.hierarchy import ObjectView, Relation, estimate_hierarchy
+from sims.camera import CameraSpec
+from sims.sheet_pairs import ALL_PERTURBATIONS, CLEAN, SHEET_CAMERA, SheetPairRenderer
+
+
+def literal_eq7(image: np.ndarray, view_a: ObjectView, view_b: ObjectView) -> Relation:
+    """The paper's Eq. 7 as written: every overlap pixel votes, Manhattan distance, no margin."""
+    overlap = view_a.mask & view_b.mask
+    if not overlap.any():
+        return Relation.INDEPENDENT
+    pixels = image[overlap].astype(np.int32)
+    distance_a = np.abs(pixels - view_a.appearance[overlap]).sum(axis=1)
+    distance_b = np.abs(pixels - view_b.appearance[overlap]).sum(axis=1)
+    if np.all(distance_a <= distance_b):
+        return Relation.ONE_WAY_UP
+    if np.all(distance_b <= distance_a):
+        return Relation.ONE_WAY_DOWN
+    return Relation.MUTUAL
+
+
+def rendered_large_overlap(seed: int) -> tuple[np.ndarray, ObjectView, ObjectView]:
+    """A 640x480 render, camera close, the largest overlap of six seeded one-way scenes."""
+    camera = CameraSpec(width_px=640, height_px=480, eye_world=(0.0, -0.01, 0.16))
+    rng = np.random.default_rng(seed)
+    perturbations = dataclasses.replace(ALL_PERTURBATIONS, occluder=False)
+    with SheetPairRenderer(camera) as renderer:
+        case = max((renderer.render_case(rng, Relation.ONE_WAY_UP, perturbations) for _ in range(6)),
+                   key=lambda c: np.count_nonzero(c.view_a.mask & c.view_b.mask))
+    return case.image, case.view_a, case.view_b
+
+
+def synthetic_full_frame_overlap(seed: int) -> tuple[np.ndarray, ObjectView, ObjectView]:
+    """The worst case: two flat sheets over almost all of a noisy 640x480 frame."""
+    rng = np.random.default_rng(seed)
+    views = []
+    for (top, bottom, left, right), colour in (((20, 460, 20, 600), (200, 40, 40)),
+                                               ((40, 470, 40, 630), (40, 180, 60))):
+        mask = np.zeros((480, 640), bool)
+        mask[top:bottom, left:right] = True
+        appearance = np.zeros((480, 640, 3), np.uint8)
+        appearance[mask] = colour
+        views.append(ObjectView(mask=mask, appearance=appearance))
+    image = np.zeros((480, 640, 3), np.uint8)
+    for view in views:
+        image[view.mask] = view.appearance[view.mask]
+    image = np.clip(image + rng.normal(0.0, 8.0, image.shape), 0, 255).astype(np.uint8)
+    return image, views[0], views[1]
+
+
+def time_against_numpy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView,
+                       repeats: int) -> dict:
+    estimate_s, numpy_s = [], []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        estimate_hierarchy(image, view_a, view_b)
+        estimate_s.append(time.perf_counter() - start)
+        start = time.perf_counter()
+        np.abs(image.astype(np.int16) - view_a.appearance).sum(-1)
+        numpy_s.append(time.perf_counter() - start)
+    overlap_px = int(np.count_nonzero(view_a.mask & view_b.mask))
+    estimate_ms, numpy_ms = 1e3 * np.median(estimate_s), 1e3 * np.median(numpy_s)
+    return {"frame": "640x480", "overlap_px": overlap_px,
+            "overlap_share": round(overlap_px / image.shape[0] / image.shape[1], 3),
+            "estimate_ms": round(float(estimate_ms), 3), "numpy_pass_ms": round(float(numpy_ms), 3),
+            "ratio": round(float(estimate_ms / numpy_ms), 3)}
+
+
+def accuracy(camera: CameraSpec, perturbations, cases_per_relation: int, seed: int) -> dict:
+    rng = np.random.default_rng(seed)
+    ours = literal = judged = 0
+    confusion: dict[str, int] = {}
+    with SheetPairRenderer(camera) as renderer:
+        for relation in Relation:
+            for _ in range(cases_per_relation):
+                case = renderer.render_case(rng, relation, perturbations)
+                if case.truth is None:  # the arm hides the whole overlap: nobody can tell
+                    continue
+                judged += 1
+                estimated = estimate_hierarchy(case.image, case.view_a, case.view_b).relation
+                ours += estimated is case.truth
+                literal += literal_eq7(case.image, case.view_a, case.view_b) is case.truth
+                if estimated is not case.truth:
+                    key = f"{case.truth.value}->{estimated.value}"
+                    confusion[key] = confusion.get(key, 0) + 1
+    return {"cases": judged, "accuracy": round(ours / judged, 4),
+            "literal_eq7_accuracy": round(literal / judged, 4), "errors": confusion}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--cases-per-relation", type=int, default=100)
+    parser.add_argument("--seed", type=int, default=2026)
+    parser.add_argument("--repeats", type=int, default=200)
+    args = parser.parse_args()
+
+    speed = {
+        "rendered": time_against_numpy(*rendered_large_overlap(args.seed), args.repeats),
+        "synthetic_full_frame": time_against_numpy(*synthetic_full_frame_overlap(args.seed),
+                                                   args.repeats),
+    }
+    print(f"speed: {speed}")
+    sets = {
+        "all_perturbations_camera_0.6m": (SHEET_CAMERA, ALL_PERTURBATIONS),
+        "all_perturbations_camera_0.9m": (dataclasses.replace(SHEET_CAMERA, eye_world=(0.0, -0.04, 0.9)),
+                                          ALL_PERTURBATIONS),
+        "clean_camera_0.6m": (SHEET_CAMERA, CLEAN),
+    }
+    results = {}
+    for index, (name, (camera, perturbations)) in enumerate(sets.items()):
+        results[name] = accuracy(camera, perturbations, args.cases_per_relation, args.seed + index)
+        print(f"{name}: {results[name]}")
+    print(json.dumps({"bench": "hierarchy", "speed": speed, "accuracy": results}))
+
+
+if __name__ == "__main__":
+    main()
