@@ -1,0 +1,130 @@
+"""A Franka Panda from pybullet_data, mounted in the station; implements skills.robot.Arm.
+
+Joints are position-controlled with the URDF's effort limits. Holding an object is a fixed
+constraint from the grasp frame to the object at their relative pose when the grasp closes
+(the Ravens grippers' pattern); its ``max_force`` [N] is finite, so a load beyond it slips.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+import pybullet
+import pybullet_data
+
+from skills.kinematics import ArmKinematics, ArmSpec
+
+PANDA_URDF = os.path.join(pybullet_data.getDataPath(), "franka_panda", "panda.urdf")
+PANDA_ARM_JOINTS = tuple(f"panda_joint{i}" for i in range(1, 8))
+PANDA_FINGER_JOINTS = ("panda_finger_joint1", "panda_finger_joint2")
+PANDA_TOOL_FRAME = "panda_grasptarget"
+# Elbow up, wrist pointing down in front of the base.
+PANDA_REST_POSTURE_RAD = (0.0, -0.3, 0.0, -2.2, 0.0, 1.9, 0.785)
+
+
+@dataclass(frozen=True)
+class GraspSpec:
+    """max_force_n: the strongest pull the grasp holds before the object slips [N]."""
+
+    max_force_n: float = 60.0
+
+
+class PandaArm:
+    """One Panda in a PyBullet client."""
+
+    def __init__(self, client_id: int, name: str, transform_base_to_world: np.ndarray,
+                 resolve_body: Callable[[str], int], grasp: GraspSpec = GraspSpec()) -> None:
+        self.name = name
+        self._client = client_id
+        self._resolve_body = resolve_body
+        self._grasp_spec = grasp
+        position = transform_base_to_world[:3, 3]
+        orientation_xyzw = _quaternion_xyzw(transform_base_to_world[:3, :3])
+        self.body_id = pybullet.loadURDF(PANDA_URDF, position, orientation_xyzw, useFixedBase=True,
+                                         flags=pybullet.URDF_USE_SELF_COLLISION_EXCLUDE_PARENT,
+                                         physicsClientId=client_id)
+        self.kinematics = ArmKinematics(ArmSpec(
+            urdf_path=PANDA_URDF, arm_joints=PANDA_ARM_JOINTS, tool_frame=PANDA_TOOL_FRAME,
+            transform_base_to_world=transform_base_to_world, rest_posture=PANDA_REST_POSTURE_RAD))
+        by_name = {}
+        for index in range(pybullet.getNumJoints(self.body_id, physicsClientId=client_id)):
+            info = pybullet.getJointInfo(self.body_id, index, physicsClientId=client_id)
+            by_name[info[1].decode()] = index
+            by_name.setdefault("link:" + info[12].decode(), index)
+        self._arm_indices = [by_name[joint] for joint in PANDA_ARM_JOINTS]
+        self._finger_indices = [by_name[joint] for joint in PANDA_FINGER_JOINTS]
+        self.tool_link_index = by_name["link:" + PANDA_TOOL_FRAME]
+        self._efforts = [pybullet.getJointInfo(self.body_id, i, physicsClientId=client_id)[10]
+                         for i in self._arm_indices]
+        self._constraint: int | None = None
+        self._held: str | None = None
+        self.reset(np.asarray(PANDA_REST_POSTURE_RAD))
+
+    def reset(self, q_rad: np.ndarray, finger_opening_m: float = 0.04) -> None:
+        """Teleport the joints (set-up only, before the world runs) and hold them there."""
+        for index, angle in zip(self._arm_indices, q_rad):
+            pybullet.resetJointState(self.body_id, index, float(angle), physicsClientId=self._client)
+        for index in self._finger_indices:
+            pybullet.resetJointState(self.body_id, index, finger_opening_m / 2,
+                                     physicsClientId=self._client)
+        self.command_joint_positions(q_rad)
+        self.command_fingers(finger_opening_m)
+
+    def joint_positions_rad(self) -> np.ndarray:
+        states = pybullet.getJointStates(self.body_id, self._arm_indices, physicsClientId=self._client)
+        return np.array([state[0] for state in states])
+
+    def joint_velocities_rad_s(self) -> np.ndarray:
+        states = pybullet.getJointStates(self.body_id, self._arm_indices, physicsClientId=self._client)
+        return np.array([state[1] for state in states])
+
+    def command_joint_positions(self, q_rad: np.ndarray) -> None:
+        pybullet.setJointMotorControlArray(self.body_id, self._arm_indices, pybullet.POSITION_CONTROL,
+                                           targetPositions=[float(a) for a in q_rad],
+                                           forces=self._efforts, positionGains=[0.3] * 7,
+                                           physicsClientId=self._client)
+
+    def command_fingers(self, opening_m: float) -> None:
+        pybullet.setJointMotorControlArray(self.body_id, self._finger_indices,
+                                           pybullet.POSITION_CONTROL,
+                                           targetPositions=[opening_m / 2] * 2, forces=[40.0, 40.0],
+                                           physicsClientId=self._client)
+
+    def grasp(self, object_name: str) -> None:
+        self.release()
+        body = self._resolve_body(object_name)
+        tool_position, tool_orientation = pybullet.getLinkState(
+            self.body_id, self.tool_link_index, computeForwardKinematics=True,
+            physicsClientId=self._client)[4:6]
+        body_position, body_orientation = pybullet.getBasePositionAndOrientation(
+            body, physicsClientId=self._client)
+        inverse_position, inverse_orientation = pybullet.invertTransform(tool_position, tool_orientation)
+        # The object's pose in the tool frame, held as it is now.
+        in_tool_position, in_tool_orientation = pybullet.multiplyTransforms(
+            inverse_position, inverse_orientation, body_position, body_orientation)
+        self._constraint = pybullet.createConstraint(
+            self.body_id, self.tool_link_index, body, -1, pybullet.JOINT_FIXED, (0, 0, 0),
+            parentFramePosition=in_tool_position, childFramePosition=(0, 0, 0),
+            parentFrameOrientation=in_tool_orientation, childFrameOrientation=(0, 0, 0, 1),
+            physicsClientId=self._client)
+        pybullet.changeConstraint(self._constraint, maxForce=self._grasp_spec.max_force_n,
+                                  physicsClientId=self._client)
+        self._held = object_name
+
+    def release(self) -> None:
+        if self._constraint is not None:
+            pybullet.removeConstraint(self._constraint, physicsClientId=self._client)
+        self._constraint, self._held = None, None
+
+    def held_object(self) -> str | None:
+        return self._held
+
+
+def _quaternion_xyzw(rotation: np.ndarray) -> tuple[float, float, float, float]:
+    """PyBullet's (x, y, z, w) quaternion of a rotation matrix."""
+    quaternion = pin.Quaternion(np.asarray(rotation, float))
+    return (quaternion.x, quaternion.y, quaternion.z, quaternion.w)

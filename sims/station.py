@@ -1,0 +1,203 @@
+"""The simulated work station: one PyBullet client, a table, two Pandas as a humanoid's arms,
+a head camera looking down nearly normal to the table, the scene's named objects, and the
+ground truth used for evaluation.
+
+World frame: x forward from the robot, y to its left, z up; the table top is z = 0 [m].
+Time advances only by ``step_control``: one control period of physics sub-steps. Use the
+station as a context manager, or call ``close``: the client is disconnected in every case.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import pinocchio as pin
+import pybullet
+import pybullet_data
+
+from perception.hierarchy import ObjectView, Relation
+from sims.camera import CameraSpec, Frame, render, render_alone
+from sims.ground_truth import true_relation
+from sims.panda import GraspSpec, PandaArm
+
+TABLE_TOP_HALF_EXTENTS_M = (0.6, 0.7, 0.02)
+TABLE_CENTRE_X_M = -0.1
+
+
+class StationError(Exception):
+    """Root of the station's errors."""
+
+
+class UnknownObject(StationError):
+    """An object name the scene does not have; carries the valid names."""
+
+    def __init__(self, name: str, names: list[str]) -> None:
+        self.name, self.names = name, names
+        super().__init__(f"no object {name!r} in the scene; objects: {', '.join(sorted(names))}")
+
+
+@dataclass(frozen=True)
+class SceneFault:
+    """Something physically wrong with an object: ``reason`` says what, in words."""
+
+    object_name: str
+    reason: str
+
+
+@dataclass(frozen=True)
+class PhysicsSpec:
+    """time_step_s: physics step [s]; control_period_s: one skill step [s], a multiple of it.
+    solver_iterations: constraint solver iterations per step (thin contacts need many)."""
+
+    time_step_s: float = 1.0 / 480.0
+    control_period_s: float = 1.0 / 120.0
+    solver_iterations: int = 60
+
+    @property
+    def substeps(self) -> int:
+        return max(1, round(self.control_period_s / self.time_step_s))
+
+
+def _mount(x_m: float, y_m: float, yaw_rad: float) -> np.ndarray:
+    transform = np.eye(4)
+    transform[:3, :3] = pin.rpy.rpyToMatrix(0.0, 0.0, yaw_rad)
+    transform[:3, 3] = (x_m, y_m, 0.0)
+    return transform
+
+
+@dataclass(frozen=True)
+class StationSpec:
+    """Where the arms stand (base link to world, 4x4) and what the head camera sees."""
+
+    camera: CameraSpec = CameraSpec(width_px=320, height_px=240, fov_vertical_deg=50.0,
+                                    eye_world=(0.0, 0.0, 1.1), target_world=(0.2, 0.0, 0.0),
+                                    up_world=(1.0, 0.0, 0.0))
+    physics: PhysicsSpec = PhysicsSpec()
+    transform_left_base_to_world: np.ndarray = field(default_factory=lambda: _mount(-0.45, 0.28, -0.25))
+    transform_right_base_to_world: np.ndarray = field(default_factory=lambda: _mount(-0.45, -0.28, 0.25))
+    grasp: GraspSpec = GraspSpec()
+
+
+class Station:
+    """One simulated station. Objects are added by a scene, by name."""
+
+    def __init__(self, spec: StationSpec = StationSpec(), gui: bool = False) -> None:
+        self.spec = spec
+        self.client_id = pybullet.connect(pybullet.GUI if gui else pybullet.DIRECT)
+        if self.client_id < 0:
+            raise StationError("PyBullet could not connect (a GUI needs a display)")
+        client = self.client_id
+        pybullet.setAdditionalSearchPath(pybullet_data.getDataPath(), physicsClientId=client)
+        pybullet.setGravity(0.0, 0.0, -9.81, physicsClientId=client)
+        pybullet.setPhysicsEngineParameter(fixedTimeStep=spec.physics.time_step_s,
+                                           numSolverIterations=spec.physics.solver_iterations,
+                                           deterministicOverlappingPairs=1,
+                                           physicsClientId=client)
+        self._objects: dict[str, int] = {}
+        self.table_id = self._add_table()
+        self.arms = {
+            "left": PandaArm(client, "left", spec.transform_left_base_to_world, self.body, spec.grasp),
+            "right": PandaArm(client, "right", spec.transform_right_base_to_world, self.body, spec.grasp),
+        }
+        self._steps = 0
+
+    # --- lifetime -----------------------------------------------------------------------------
+    def __enter__(self) -> "Station":
+        return self
+
+    def __exit__(self, *exc_info: object) -> None:
+        self.close()
+
+    def close(self) -> None:
+        if self.client_id >= 0:
+            pybullet.disconnect(self.client_id)
+            self.client_id = -1
+
+    # --- objects ------------------------------------------------------------------------------
+    def add_object(self, name: str, body_id: int) -> None:
+        if name in self._objects:
+            raise StationError(f"object {name!r} is already in the scene")
+        self._objects[name] = body_id
+
+    def body(self, name: str) -> int:
+        try:
+            return self._objects[name]
+        except KeyError:
+            raise UnknownObject(name, list(self._objects)) from None
+
+    @property
+    def object_names(self) -> list[str]:
+        return list(self._objects)
+
+    def pose(self, name: str) -> tuple[np.ndarray, np.ndarray]:
+        """Position [m] and orientation (x, y, z, w) of the object's base, world frame."""
+        position, orientation = pybullet.getBasePositionAndOrientation(
+            self.body(name), physicsClientId=self.client_id)
+        return np.array(position), np.array(orientation)
+
+    def velocity(self, name: str) -> tuple[np.ndarray, np.ndarray]:
+        """Linear [m/s] and angular [rad/s] velocity of the object's base, world frame."""
+        linear, angular = pybullet.getBaseVelocity(self.body(name), physicsClientId=self.client_id)
+        return np.array(linear), np.array(angular)
+
+    # --- time ---------------------------------------------------------------------------------
+    @property
+    def time_s(self) -> float:
+        return self._steps * self.spec.physics.time_step_s
+
+    @property
+    def control_period_s(self) -> float:
+        return self.spec.physics.substeps * self.spec.physics.time_step_s
+
+    def step_control(self) -> None:
+        """Advance one control period."""
+        for _ in range(self.spec.physics.substeps):
+            pybullet.stepSimulation(physicsClientId=self.client_id)
+        self._steps += self.spec.physics.substeps
+
+    # --- camera -------------------------------------------------------------------------------
+    def render(self) -> Frame:
+        return render(self.client_id, self.spec.camera)
+
+    def template(self, name: str) -> ObjectView:
+        """The object's appearance and amodal mask, rendered alone (no other body drawn)."""
+        return render_alone(self.client_id, self.spec.camera, self.body(name))
+
+    # --- ground truth (evaluation and logs only) ----------------------------------------------
+    def in_contact(self, name_a: str, name_b: str) -> bool:
+        return bool(pybullet.getContactPoints(self.body(name_a), self.body(name_b),
+                                              physicsClientId=self.client_id))
+
+    def true_relation(self, name_a: str, name_b: str, frame: Frame | None = None) -> Relation | None:
+        """The occlusion relation the renderer shows (None: a third body hides the overlap)."""
+        frame = frame if frame is not None else self.render()
+        mask_a, mask_b = self.template(name_a).mask, self.template(name_b).mask
+        return true_relation(frame.body_id, self.body(name_a), mask_a, self.body(name_b), mask_b)
+
+    def faults(self, max_distance_m: float = 1.5) -> list[SceneFault]:
+        """Objects whose state is not physical or has left the station."""
+        found = []
+        for name in self._objects:
+            position, orientation = self.pose(name)
+            linear, angular = self.velocity(name)
+            values = np.concatenate([position, orientation, linear, angular])
+            if not np.all(np.isfinite(values)):
+                found.append(SceneFault(name, "its state is not a finite number (NaN or inf)"))
+            elif position[2] < -0.05:
+                found.append(SceneFault(name, f"fell off the table (z = {position[2]:.3f} m)"))
+            elif np.linalg.norm(position[:2] - (TABLE_CENTRE_X_M, 0.0)) > max_distance_m:
+                found.append(SceneFault(name, f"left the station ({np.round(position, 2).tolist()} m)"))
+            elif np.linalg.norm(linear) > 20.0:
+                found.append(SceneFault(name, f"moves at {np.linalg.norm(linear):.1f} m/s (blown up)"))
+        return found
+
+    def _add_table(self) -> int:
+        half = TABLE_TOP_HALF_EXTENTS_M
+        collision = pybullet.createCollisionShape(pybullet.GEOM_BOX, halfExtents=half,
+                                                  physicsClientId=self.client_id)
+        visual = pybullet.createVisualShape(pybullet.GEOM_BOX, halfExtents=half,
+                                            rgbaColor=(0.78, 0.70, 0.58, 1.0),
+                                            physicsClientId=self.client_id)
+        return pybullet.createMultiBody(0.0, collision, visual, (TABLE_CENTRE_X_M, 0.0, -half[2]),
+                                        physicsClientId=self.client_id)
