@@ -7,6 +7,7 @@ body does the camera actually see?
 
 from __future__ import annotations
 
+import cv2
 import numpy as np
 
 from perception.hierarchy import Relation
@@ -17,15 +18,18 @@ def true_relation(body_id_image: np.ndarray, body_a: int, mask_a: np.ndarray, bo
     """The relation the segmentation buffer gives, or None when it cannot say.
 
     body_id_image: HxW body ids of the scene render; mask_a, mask_b: the amodal masks.
-    A body counts as seen in the overlap when at least ``min_visible_px`` overlap pixels show it,
-    so a single rasterisation-edge pixel does not make a pair mutual. None: the overlap exists
-    but a third body hides all of it.
+    A body counts as seen in the overlap when at least ``min_visible_px`` pixels of the overlap,
+    away from its edge (the outermost pixel ring is left out), show it: along a long edge of a
+    thin sheet, rasterisation shows a few pixels of whatever lies beneath, which does not make
+    a pair mutual. None: the overlap exists but a third body hides all of it.
     """
     overlap = mask_a & mask_b
     if not overlap.any():
         return Relation.INDEPENDENT
-    seen_a = np.count_nonzero(overlap & (body_id_image == body_a)) >= min_visible_px
-    seen_b = np.count_nonzero(overlap & (body_id_image == body_b)) >= min_visible_px
+    inner = cv2.erode(overlap.astype(np.uint8), np.ones((3, 3), np.uint8),
+                      borderType=cv2.BORDER_CONSTANT, borderValue=0).astype(bool)
+    seen_a = np.count_nonzero(inner & (body_id_image == body_a)) >= min_visible_px
+    seen_b = np.count_nonzero(inner & (body_id_image == body_b)) >= min_visible_px
     if seen_a and seen_b:
         return Relation.MUTUAL
     if seen_a:

@@ -94,7 +94,7 @@ class PandaArm:
                                            targetPositions=[opening_m / 2] * 2, forces=[40.0, 40.0],
                                            physicsClientId=self._client)
 
-    def grasp(self, object_name: str) -> None:
+    def grasp(self, object_name: str, max_force_n: float | None = None) -> None:
         self.release()
         body = self._resolve_body(object_name)
         tool_position, tool_orientation = pybullet.getLinkState(
@@ -111,8 +111,8 @@ class PandaArm:
             parentFramePosition=in_tool_position, childFramePosition=(0, 0, 0),
             parentFrameOrientation=in_tool_orientation, childFrameOrientation=(0, 0, 0, 1),
             physicsClientId=self._client)
-        pybullet.changeConstraint(self._constraint, maxForce=self._grasp_spec.max_force_n,
-                                  physicsClientId=self._client)
+        force = max_force_n if max_force_n is not None else self._grasp_spec.max_force_n
+        pybullet.changeConstraint(self._constraint, maxForce=force, physicsClientId=self._client)
         self._held = object_name
 
     def release(self) -> None:

@@ -21,8 +21,8 @@ from sims.camera import CameraSpec, Frame, render, render_alone
 from sims.ground_truth import true_relation
 from sims.panda import GraspSpec, PandaArm
 
-TABLE_TOP_HALF_EXTENTS_M = (0.6, 0.7, 0.02)
-TABLE_CENTRE_X_M = -0.1
+TABLE_TOP_HALF_EXTENTS_M = (0.65, 0.8, 0.02)
+TABLE_CENTRE_X_M = 0.15
 
 
 class StationError(Exception):
@@ -59,7 +59,8 @@ class PhysicsSpec:
         return max(1, round(self.control_period_s / self.time_step_s))
 
 
-def _mount(x_m: float, y_m: float, yaw_rad: float) -> np.ndarray:
+def mount(x_m: float, y_m: float, yaw_rad: float) -> np.ndarray:
+    """An arm base on the table at (x, y) [m], turned by yaw [rad] about z."""
     transform = np.eye(4)
     transform[:3, :3] = pin.rpy.rpyToMatrix(0.0, 0.0, yaw_rad)
     transform[:3, 3] = (x_m, y_m, 0.0)
@@ -71,12 +72,14 @@ class StationSpec:
     """Where the arms stand (base link to world, 4x4) and what the head camera sees."""
 
     camera: CameraSpec = CameraSpec(width_px=320, height_px=240, fov_vertical_deg=50.0,
-                                    eye_world=(0.0, 0.0, 1.1), target_world=(0.2, 0.0, 0.0),
+                                    eye_world=(0.25, 0.0, 0.9), target_world=(0.27, 0.0, 0.0),
                                     up_world=(1.0, 0.0, 0.0))
     physics: PhysicsSpec = PhysicsSpec()
-    transform_left_base_to_world: np.ndarray = field(default_factory=lambda: _mount(-0.45, 0.28, -0.25))
-    transform_right_base_to_world: np.ndarray = field(default_factory=lambda: _mount(-0.45, -0.28, 0.25))
-    grasp: GraspSpec = GraspSpec()
+    # The arms reach in from both sides, as a humanoid's do, so the camera above sees between them.
+    transform_left_base_to_world: np.ndarray = field(default_factory=lambda: mount(0.0, 0.55, -1.1))
+    transform_right_base_to_world: np.ndarray = field(default_factory=lambda: mount(0.0, -0.55, 1.1))
+    grasp_left: GraspSpec = GraspSpec()
+    grasp_right: GraspSpec = GraspSpec()
 
 
 class Station:
@@ -97,8 +100,9 @@ class Station:
         self._objects: dict[str, int] = {}
         self.table_id = self._add_table()
         self.arms = {
-            "left": PandaArm(client, "left", spec.transform_left_base_to_world, self.body, spec.grasp),
-            "right": PandaArm(client, "right", spec.transform_right_base_to_world, self.body, spec.grasp),
+            "left": PandaArm(client, "left", spec.transform_left_base_to_world, self.body, spec.grasp_left),
+            "right": PandaArm(client, "right", spec.transform_right_base_to_world, self.body,
+                              spec.grasp_right),
         }
         self._steps = 0
 

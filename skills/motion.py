@@ -157,16 +157,17 @@ class Hold:
 
 
 class Grasp:
-    """Closes the grasp on the named object, at once."""
+    """Closes the grasp on the named object, at once; ``max_force_n`` as in Arm.grasp."""
 
-    def __init__(self, name: str, arm: Arm, object_name: str) -> None:
+    def __init__(self, name: str, arm: Arm, object_name: str, max_force_n: float | None = None) -> None:
         self.name, self.arm, self.object_name = name, arm, object_name
+        self.max_force_n = max_force_n
 
     def start(self) -> None:
         pass
 
     def step(self) -> SkillFeedback:
-        self.arm.grasp(self.object_name)
+        self.arm.grasp(self.object_name, self.max_force_n)
         return _feedback(SkillStatus.SUCCEEDED, 1.0, f"{self.name}: holding {self.object_name}", self.arm)
 
     def cancel(self) -> None:

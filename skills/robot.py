@@ -33,8 +33,9 @@ class Arm(Protocol):
     def command_joint_positions(self, q_rad: np.ndarray) -> None:
         """Position targets the joint controllers track from now on."""
 
-    def grasp(self, object_name: str) -> None:
-        """Hold the named object where it is now relative to the tool (it may slip under load)."""
+    def grasp(self, object_name: str, max_force_n: float | None = None) -> None:
+        """Hold the named object where it is now relative to the tool. The grip gives way to a
+        pull beyond ``max_force_n`` [N] (None: the arm's usual grip)."""
 
     def release(self) -> None:
         """Let go of whatever the gripper holds; nothing happens if it holds nothing."""

@@ -7,36 +7,48 @@ from sims.ground_truth import true_relation
 
 
 def masks():
-    a = np.zeros((10, 10), bool)
-    a[2:7, 2:7] = True
-    b = np.zeros((10, 10), bool)
-    b[4:9, 4:9] = True
+    """A and B overlap in rows and columns 8-15: an 8x8 overlap, 6x6 away from its edge."""
+    a = np.zeros((24, 24), bool)
+    a[2:16, 2:16] = True
+    b = np.zeros((24, 24), bool)
+    b[8:22, 8:22] = True
     return a, b
+
+
+def painted(a, b, top):
+    """Segmentation with ``top`` (1 for A, 2 for B) drawn over the other."""
+    if top == 1:
+        return np.where(a, 1, np.where(b, 2, 0))
+    return np.where(b, 2, np.where(a, 1, 0))
 
 
 def test_visible_a_in_the_overlap_is_one_way_up():
     a, b = masks()
-    seen = np.where(a, 1, np.where(b, 2, 0))
-    assert true_relation(seen, 1, a, 2, b) is Relation.ONE_WAY_UP
+    assert true_relation(painted(a, b, 1), 1, a, 2, b) is Relation.ONE_WAY_UP
 
 
-def test_both_seen_in_the_overlap_is_mutual():
+def test_visible_b_in_the_overlap_is_one_way_down():
     a, b = masks()
-    seen = np.where(a, 1, np.where(b, 2, 0))
-    seen[4, 4:7] = 2  # 3 of the 9 overlap pixels show B, 6 show A
+    assert true_relation(painted(a, b, 2), 1, a, 2, b) is Relation.ONE_WAY_DOWN
+
+
+def test_both_seen_inside_the_overlap_is_mutual():
+    a, b = masks()
+    seen = painted(a, b, 1)
+    seen[10:12, 9:15] = 2  # B shows through in the middle of the overlap
     assert true_relation(seen, 1, a, 2, b) is Relation.MUTUAL
 
 
-def test_a_single_edge_pixel_does_not_make_mutual():
+def test_the_hidden_body_along_the_overlap_edge_does_not_make_mutual():
     a, b = masks()
-    seen = np.where(a, 1, np.where(b, 2, 0))
-    seen[5, 5] = 2
+    seen = painted(a, b, 1)
+    seen[8:16, 15] = 2  # a whole edge column of the overlap shows B: rasterisation, not contact
     assert true_relation(seen, 1, a, 2, b) is Relation.ONE_WAY_UP
 
 
 def test_overlap_hidden_by_a_third_body_has_no_truth():
     a, b = masks()
-    seen = np.where(a, 1, np.where(b, 2, 0))
+    seen = painted(a, b, 1)
     seen[a & b] = 3
     assert true_relation(seen, 1, a, 2, b) is None
 
@@ -44,5 +56,5 @@ def test_overlap_hidden_by_a_third_body_has_no_truth():
 def test_disjoint_masks_are_independent():
     a, b = masks()
     b[:] = False
-    b[9:, 9:] = True
-    assert true_relation(np.zeros((10, 10), int), 1, a, 2, b) is Relation.INDEPENDENT
+    b[20:, 20:] = True
+    assert true_relation(np.zeros((24, 24), int), 1, a, 2, b) is Relation.INDEPENDENT

@@ -1,0 +1,304 @@
+"""Parts scenes are assembled from: pans, dishes, eggs, spatulas, sheets, folders, lids.
+
+Every part is a rigid PyBullet body; thin and flexible things (paper, a fried egg's rim) are
+thin convex shapes with Bullet's collision margin set to 0.1 mm (the default ~1 mm makes a 1 mm
+sheet act 3 mm thick). Dimensions are [m], masses [kg], positions world frame, quaternions
+(x, y, z, w). Each function returns the body id.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pybullet
+
+THIN_MARGIN_M = 1e-4
+
+
+def _finish(client: int, body: int, friction: float, links: int = 0) -> int:
+    for link in range(-1, links):
+        pybullet.changeDynamics(body, link, collisionMargin=THIN_MARGIN_M, lateralFriction=friction,
+                                physicsClientId=client)
+    return body
+
+
+def ring_vertices(radii_heights: list[tuple[float, float]], segments: int = 24) -> list[list[float]]:
+    """Vertices of a convex solid of revolution through (radius, height) rings, z up from 0."""
+    return [[radius * math.cos(2 * math.pi * k / segments), radius * math.sin(2 * math.pi * k / segments),
+             height] for radius, height in radii_heights for k in range(segments)]
+
+
+def wedge_vertices(length_m: float, width_m: float, front_thickness_m: float,
+                   back_thickness_m: float) -> list[list[float]]:
+    """A flat-bottomed wedge along +x: thin front edge at +length/2, bottom at z = 0."""
+    half_l, half_w = length_m / 2, width_m / 2
+    return [[-half_l, -half_w, 0.0], [-half_l, half_w, 0.0], [half_l, -half_w, 0.0], [half_l, half_w, 0.0],
+            [-half_l, -half_w, back_thickness_m], [-half_l, half_w, back_thickness_m],
+            [half_l, -half_w, front_thickness_m], [half_l, half_w, front_thickness_m]]
+
+
+@dataclass(frozen=True)
+class PanSpec:
+    """A frying pan: flat bottom, a rim of boxes leaning out, a handle along +y of its frame."""
+
+    radius_m: float = 0.16
+    bottom_thickness_m: float = 0.004
+    rim_height_m: float = 0.03
+    rim_lean_rad: float = 0.35
+    handle_length_m: float = 0.16
+    mass_kg: float = 0.8
+    friction: float = 0.4
+    rgba: tuple[float, float, float, float] = (0.18, 0.18, 0.2, 1.0)
+    segments: int = 28
+
+
+# PyBullet's createVisualShapeArray crashes beyond 16 shapes (3.2.7), so the visible rim has
+# fewer, wider segments than the colliding one.
+_MAX_VISUAL_SHAPES = 16
+
+
+def _pan_shapes(spec: PanSpec, rim_segments: int) -> dict[str, list]:
+    """Bottom disc, rim boxes leaning out, handle: the arguments of a shape array."""
+    shapes = {"shapeTypes": [pybullet.GEOM_CYLINDER], "radii": [spec.radius_m + 0.006],
+              "lengths": [spec.bottom_thickness_m], "halfExtents": [[0, 0, 0]],
+              "positions": [[0, 0, spec.bottom_thickness_m / 2]], "orientations": [[0, 0, 0, 1]]}
+    segment_half = spec.radius_m * math.pi / rim_segments * 1.12
+    middle = spec.radius_m + 0.004 + math.sin(spec.rim_lean_rad) * spec.rim_height_m / 2
+    for k in range(rim_segments):
+        angle = 2 * math.pi * k / rim_segments
+        shapes["shapeTypes"].append(pybullet.GEOM_BOX)
+        shapes["radii"].append(0)
+        shapes["lengths"].append(0)
+        shapes["halfExtents"].append([0.002, segment_half, spec.rim_height_m / 2])
+        shapes["positions"].append([middle * math.cos(angle), middle * math.sin(angle),
+                                    spec.bottom_thickness_m + math.cos(spec.rim_lean_rad) * spec.rim_height_m / 2])
+        shapes["orientations"].append(pybullet.getQuaternionFromEuler([0, -spec.rim_lean_rad, angle]))
+    shapes["shapeTypes"].append(pybullet.GEOM_BOX)
+    shapes["radii"].append(0)
+    shapes["lengths"].append(0)
+    shapes["halfExtents"].append([0.012, spec.handle_length_m / 2, 0.006])
+    shapes["positions"].append([0, spec.radius_m + spec.handle_length_m / 2, spec.rim_height_m * 0.8])
+    shapes["orientations"].append([0, 0, 0, 1])
+    return shapes
+
+
+def add_pan(client: int, spec: PanSpec, position: tuple[float, float, float], yaw_rad: float = 0.0) -> int:
+    """Pan with its bottom's underside at ``position``; the handle's end is the grasp point."""
+    colliding = _pan_shapes(spec, spec.segments)
+    visible = _pan_shapes(spec, _MAX_VISUAL_SHAPES - 2)
+    collision = pybullet.createCollisionShapeArray(
+        colliding["shapeTypes"], radii=colliding["radii"], lengths=colliding["lengths"],
+        halfExtents=colliding["halfExtents"], collisionFramePositions=colliding["positions"],
+        collisionFrameOrientations=colliding["orientations"], physicsClientId=client)
+    visual = pybullet.createVisualShapeArray(
+        visible["shapeTypes"], radii=visible["radii"], lengths=visible["lengths"],
+        halfExtents=visible["halfExtents"], visualFramePositions=visible["positions"],
+        visualFrameOrientations=visible["orientations"],
+        rgbaColors=[spec.rgba] * len(visible["shapeTypes"]), physicsClientId=client)
+    body = pybullet.createMultiBody(spec.mass_kg, collision, visual, position,
+                                    pybullet.getQuaternionFromEuler([0, 0, yaw_rad]),
+                                    physicsClientId=client)
+    return _finish(client, body, spec.friction)
+
+
+def pan_handle_end_local(spec: PanSpec) -> np.ndarray:
+    """Where a hand holds the pan, in the pan's frame [m]."""
+    return np.array([0.0, spec.radius_m + spec.handle_length_m - 0.03, spec.rim_height_m * 0.8])
+
+
+@dataclass(frozen=True)
+class EggSpec:
+    """A fried egg: a disc whose edge is bevelled underneath (a thin, lifting rim) and tapered
+    on top, with a yolk. radius_m is the widest radius, at bevel_height_m above the bottom."""
+
+    radius_m: float = 0.04
+    thickness_m: float = 0.006
+    bevel_m: float = 0.006
+    bevel_height_m: float = 0.0015
+    taper_m: float = 0.01
+    mass_kg: float = 0.05
+    friction: float = 0.4
+
+
+def add_egg(client: int, spec: EggSpec, position: tuple[float, float, float]) -> int:
+    """Egg with its bottom at ``position``."""
+    rings = [(spec.radius_m - spec.bevel_m, 0.0), (spec.radius_m, spec.bevel_height_m),
+             (spec.radius_m - spec.taper_m, spec.thickness_m)]
+    vertices = [[x, y, z - spec.thickness_m / 2] for x, y, z in ring_vertices(rings)]
+    collision = pybullet.createCollisionShape(pybullet.GEOM_MESH, vertices=vertices,
+                                              physicsClientId=client)
+    white = pybullet.createVisualShape(pybullet.GEOM_MESH, vertices=vertices,
+                                       indices=_hull_indices(len(rings), 24),
+                                       rgbaColor=(0.97, 0.96, 0.92, 1.0), physicsClientId=client)
+    yolk = pybullet.createVisualShape(pybullet.GEOM_CYLINDER, radius=spec.radius_m * 0.38,
+                                      length=0.004, rgbaColor=(1.0, 0.72, 0.05, 1.0),
+                                      visualFramePosition=(spec.radius_m * 0.1, 0, spec.thickness_m / 2),
+                                      physicsClientId=client)
+    body = pybullet.createMultiBody(
+        spec.mass_kg, collision, white, (position[0], position[1], position[2] + spec.thickness_m / 2),
+        linkMasses=[0.001], linkCollisionShapeIndices=[-1], linkVisualShapeIndices=[yolk],
+        linkPositions=[(0, 0, 0)], linkOrientations=[(0, 0, 0, 1)],
+        linkInertialFramePositions=[(0, 0, 0)], linkInertialFrameOrientations=[(0, 0, 0, 1)],
+        linkParentIndices=[0], linkJointTypes=[pybullet.JOINT_FIXED], linkJointAxis=[(0, 0, 1)],
+        physicsClientId=client)
+    return _finish(client, body, spec.friction)
+
+
+def _hull_indices(rings: int, segments: int) -> list[int]:
+    """Triangles of the ring solid's side walls and its two caps."""
+    indices = []
+    for ring in range(rings - 1):
+        for k in range(segments):
+            a, b = ring * segments + k, ring * segments + (k + 1) % segments
+            c, d = a + segments, b + segments
+            indices += [a, b, d, a, d, c]
+    top = (rings - 1) * segments
+    for k in range(1, segments - 1):
+        indices += [0, k + 1, k, top, top + k, top + k + 1]
+    return indices
+
+
+@dataclass(frozen=True)
+class SpatulaSpec:
+    """A turner: a wedge blade (thin front edge along +x), a neck rising at the back, and a
+    handle up to the grasp point. Dimensions [m]."""
+
+    blade_length_m: float = 0.08
+    blade_width_m: float = 0.08
+    front_thickness_m: float = 0.0005
+    back_thickness_m: float = 0.003
+    handle_rise_rad: float = 0.7
+    handle_length_m: float = 0.20
+    mass_kg: float = 0.12
+    friction: float = 0.25
+    rgba: tuple[float, float, float, float] = (0.15, 0.35, 0.85, 1.0)
+
+
+def add_spatula(client: int, spec: SpatulaSpec, position: tuple[float, float, float],
+                orientation_xyzw: tuple[float, float, float, float]) -> int:
+    """Spatula whose blade centre (bottom face) is at ``position``."""
+    blade_vertices = wedge_vertices(spec.blade_length_m, spec.blade_width_m, spec.front_thickness_m,
+                                    spec.back_thickness_m)
+    blade = pybullet.createCollisionShape(pybullet.GEOM_MESH, vertices=blade_vertices,
+                                          physicsClientId=client)
+    blade_visual = pybullet.createVisualShape(pybullet.GEOM_MESH, vertices=blade_vertices,
+                                              indices=_wedge_indices(), rgbaColor=spec.rgba,
+                                              physicsClientId=client)
+    neck_half = (0.003, spec.blade_width_m / 2, 0.014)
+    neck = pybullet.createCollisionShape(pybullet.GEOM_BOX, halfExtents=neck_half, physicsClientId=client)
+    neck_visual = pybullet.createVisualShape(pybullet.GEOM_BOX, halfExtents=neck_half, rgbaColor=spec.rgba,
+                                             physicsClientId=client)
+    handle_half = (spec.handle_length_m / 2, 0.008, 0.005)
+    handle = pybullet.createCollisionShape(pybullet.GEOM_BOX, halfExtents=handle_half, physicsClientId=client)
+    handle_visual = pybullet.createVisualShape(pybullet.GEOM_BOX, halfExtents=handle_half,
+                                               rgbaColor=(0.1, 0.1, 0.1, 1.0), physicsClientId=client)
+    neck_position = (-spec.blade_length_m / 2 - 0.006, 0.0, 0.012)
+    rise = spec.handle_rise_rad
+    handle_position = (-spec.blade_length_m / 2 - 0.01 - math.cos(rise) * spec.handle_length_m / 2, 0.0,
+                       0.024 + math.sin(rise) * spec.handle_length_m / 2)
+    body = pybullet.createMultiBody(
+        spec.mass_kg * 0.6, blade, blade_visual, position, orientation_xyzw,
+        linkMasses=[spec.mass_kg * 0.1, spec.mass_kg * 0.3],
+        linkCollisionShapeIndices=[neck, handle], linkVisualShapeIndices=[neck_visual, handle_visual],
+        linkPositions=[neck_position, handle_position],
+        linkOrientations=[pybullet.getQuaternionFromEuler([0, -0.5, 0]),
+                          pybullet.getQuaternionFromEuler([0, -rise, 0])],
+        linkInertialFramePositions=[(0, 0, 0)] * 2, linkInertialFrameOrientations=[(0, 0, 0, 1)] * 2,
+        linkParentIndices=[0, 0], linkJointTypes=[pybullet.JOINT_FIXED] * 2,
+        linkJointAxis=[(0, 0, 1)] * 2, physicsClientId=client)
+    return _finish(client, body, spec.friction, links=2)
+
+
+def spatula_grip_local(spec: SpatulaSpec) -> np.ndarray:
+    """The grasp point near the handle's end, in the spatula's (blade) frame [m]."""
+    rise = spec.handle_rise_rad
+    reach = spec.handle_length_m * 0.85
+    return np.array([-spec.blade_length_m / 2 - 0.01 - math.cos(rise) * reach, 0.0,
+                     0.024 + math.sin(rise) * reach])
+
+
+def _wedge_indices() -> list[int]:
+    return [0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4, 2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6,
+            1, 3, 5, 3, 7, 5]
+
+
+@dataclass(frozen=True)
+class DishSpec:
+    radius_m: float = 0.10
+    thickness_m: float = 0.006
+    friction: float = 0.7
+    rgba: tuple[float, float, float, float] = (0.55, 0.75, 0.95, 1.0)
+
+
+def add_dish(client: int, spec: DishSpec, position: tuple[float, float, float]) -> int:
+    """A flat plate, fixed on the table, its underside at ``position``."""
+    collision = pybullet.createCollisionShape(pybullet.GEOM_CYLINDER, radius=spec.radius_m,
+                                              height=spec.thickness_m, physicsClientId=client)
+    visual = pybullet.createVisualShape(pybullet.GEOM_CYLINDER, radius=spec.radius_m,
+                                        length=spec.thickness_m, rgbaColor=spec.rgba,
+                                        physicsClientId=client)
+    body = pybullet.createMultiBody(0.0, collision, visual,
+                                    (position[0], position[1], position[2] + spec.thickness_m / 2),
+                                    physicsClientId=client)
+    return _finish(client, body, spec.friction)
+
+
+def add_box(client: int, half_extents: tuple[float, float, float], mass_kg: float,
+            position: tuple[float, float, float], orientation_xyzw=(0, 0, 0, 1),
+            rgba=(0.8, 0.8, 0.8, 1.0), friction: float = 0.5) -> int:
+    """A box: a sheet when one half extent is a fraction of a millimetre."""
+    collision = pybullet.createCollisionShape(pybullet.GEOM_BOX, halfExtents=half_extents,
+                                              physicsClientId=client)
+    visual = pybullet.createVisualShape(pybullet.GEOM_BOX, halfExtents=half_extents, rgbaColor=rgba,
+                                        physicsClientId=client)
+    body = pybullet.createMultiBody(mass_kg, collision, visual, position, orientation_xyzw,
+                                    physicsClientId=client)
+    return _finish(client, body, friction)
+
+
+@dataclass(frozen=True)
+class FolderSpec:
+    """A paper folder: a back sheet, and a front sheet joined to it along the closed edge (+y)
+    and sprung open by ``gap_m`` at the opening, where the back sheet's lip of ``lip_m`` sticks
+    out beyond the front; the front sheet's edge flares up by ``flare_rad`` over ``flare_m``, as
+    paper does where it was bent open. The body's frame sits at the middle of the back sheet's
+    opening edge, +y into the folder, +z out of its front."""
+
+    width_m: float = 0.19
+    length_m: float = 0.23
+    lip_m: float = 0.025
+    gap_m: float = 0.005
+    flare_m: float = 0.012
+    flare_rad: float = 0.5
+    sheet_thickness_m: float = 0.001
+    mass_kg: float = 0.05
+    friction: float = 0.3
+    rgba: tuple[float, float, float, float] = (0.1, 0.6, 0.25, 1.0)
+
+
+def add_folder(client: int, spec: FolderSpec, position: tuple[float, float, float],
+               orientation_xyzw=(0, 0, 0, 1)) -> int:
+    inside = spec.length_m - spec.lip_m
+    opening_angle = math.atan2(spec.gap_m, inside)
+    thickness = spec.sheet_thickness_m
+    flare_centre = [0, spec.lip_m - math.cos(spec.flare_rad) * spec.flare_m / 2,
+                    thickness + spec.gap_m + math.sin(spec.flare_rad) * spec.flare_m / 2]
+    halves = [[spec.width_m / 2, spec.length_m / 2, thickness / 2],
+              [spec.width_m / 2, inside / 2 / math.cos(opening_angle), thickness / 2],
+              [spec.width_m / 2, spec.flare_m / 2, thickness / 2]]
+    positions = [[0, spec.length_m / 2, 0], [0, spec.lip_m + inside / 2, thickness + spec.gap_m / 2],
+                 flare_centre]
+    # The front sheet leans down from the opening to the closed edge; the flare turns up.
+    orientations = [[0, 0, 0, 1], pybullet.getQuaternionFromEuler([-opening_angle, 0, 0]),
+                    pybullet.getQuaternionFromEuler([-spec.flare_rad, 0, 0])]
+    collision = pybullet.createCollisionShapeArray(
+        [pybullet.GEOM_BOX] * 3, halfExtents=halves, collisionFramePositions=positions,
+        collisionFrameOrientations=orientations, physicsClientId=client)
+    visual = pybullet.createVisualShapeArray(
+        [pybullet.GEOM_BOX] * 3, halfExtents=halves, visualFramePositions=positions,
+        visualFrameOrientations=orientations, rgbaColors=[spec.rgba] * 3, physicsClientId=client)
+    body = pybullet.createMultiBody(spec.mass_kg, collision, visual, position, orientation_xyzw,
+                                    physicsClientId=client)
+    return _finish(client, body, spec.friction)

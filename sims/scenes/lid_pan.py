@@ -1,0 +1,208 @@
+"""A lid and a pot on the table: Op.1 (lid onto the pot) and Op.2 (lid off the pot).
+
+The right hand holds the lid by its knob. The pot stands near its nominal place, off by up to
+3 cm per seed: the skills aim at the nominal place, and the camera's δ corrects the aim.
+
+Op.1 fails physically when the lid's rim ring lands on the pot's wall instead of inside it:
+the lid then sits tilted on the wall, seen over the pot but off centre. Op.2 lifts the lid and
+sets it down beside the pot; a heavy lid lifted briskly pulls out of a grip that gives at its
+force limit and drops back, so the retry squeezes harder first (the recovery ``regrasp``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+import pybullet
+
+from sims.panda import GraspSpec
+from sims.parts import THIN_MARGIN_M
+from sims.scenes.holding import TOOL_DOWN, put_in_hand, tool_pose_for, transform
+from sims.station import PhysicsSpec, Station, StationSpec
+from skills.motion import CartesianPath, Grasp, Hold, Release, SkillSequence, Waypoint
+
+POT_NOMINAL_WORLD = np.array([0.30, 0.0, 0.0])
+POT_RADIUS_M = 0.09
+POT_HEIGHT_M = 0.08
+LID_RADIUS_M = 0.10
+LID_RING_RADIUS_M = 0.082  # the ring under the lid that seats inside the pot's wall
+ASIDE_OFFSET_WORLD = np.array([0.0, -0.24, 0.0])  # where Op.2 sets the lid down, from the pot
+LID_PHYSICS = PhysicsSpec(time_step_s=1.0 / 240.0, control_period_s=1.0 / 120.0, solver_iterations=50)
+
+
+@dataclass(frozen=True)
+class LidSceneParams:
+    """pot_offset_m: the pot's place relative to nominal (x, y) [m]; lid_mass_kg; grip_force_n:
+    the force at which the lid pulls out of the hand [N]; lid_on_pot: whether the scene starts
+    with the lid seated on the pot (Op.2) or held above the table (Op.1)."""
+
+    pot_offset_m: tuple[float, float]
+    lid_mass_kg: float
+    grip_force_n: float
+    lid_on_pot: bool
+
+
+def sample_params(rng: np.random.Generator, lid_on_pot: bool = False) -> LidSceneParams:
+    distance, angle = rng.uniform(0.0, 0.03), rng.uniform(-np.pi, np.pi)
+    return LidSceneParams(pot_offset_m=(distance * np.cos(angle), distance * np.sin(angle)),
+                          lid_mass_kg=rng.uniform(0.3, 1.0), grip_force_n=rng.uniform(9.0, 16.0),
+                          lid_on_pot=lid_on_pot)
+
+
+def _add_pot(client: int, position: np.ndarray) -> int:
+    segments = 16
+    types, halves, radii, lengths, positions, orientations = [], [], [], [], [], []
+    types.append(pybullet.GEOM_CYLINDER)
+    halves.append([0, 0, 0])
+    radii.append(POT_RADIUS_M)
+    lengths.append(0.006)
+    positions.append([0, 0, 0.003])
+    orientations.append([0, 0, 0, 1])
+    for k in range(segments - 2):  # the visual array takes at most 16 shapes
+        angle = 2 * math.pi * k / (segments - 2)
+        types.append(pybullet.GEOM_BOX)
+        halves.append([0.003, POT_RADIUS_M * math.pi / (segments - 2) * 1.1, POT_HEIGHT_M / 2])
+        radii.append(0)
+        lengths.append(0)
+        positions.append([POT_RADIUS_M * math.cos(angle), POT_RADIUS_M * math.sin(angle), POT_HEIGHT_M / 2])
+        orientations.append(pybullet.getQuaternionFromEuler([0, 0, angle]))
+    collision = pybullet.createCollisionShapeArray(types, radii=radii, lengths=lengths, halfExtents=halves,
+                                                   collisionFramePositions=positions,
+                                                   collisionFrameOrientations=orientations,
+                                                   physicsClientId=client)
+    visual = pybullet.createVisualShapeArray(types, radii=radii, lengths=lengths, halfExtents=halves,
+                                             visualFramePositions=positions,
+                                             visualFrameOrientations=orientations,
+                                             rgbaColors=[(0.75, 0.2, 0.15, 1.0)] * len(types),
+                                             physicsClientId=client)
+    body = pybullet.createMultiBody(1.5, collision, visual, tuple(position), physicsClientId=client)
+    pybullet.changeDynamics(body, -1, lateralFriction=0.8, physicsClientId=client)
+    return body
+
+
+def _add_lid(client: int, mass_kg: float) -> int:
+    """Disc with a ring underneath and a knob; frame at the disc's bottom centre."""
+    types = [pybullet.GEOM_CYLINDER, pybullet.GEOM_CYLINDER, pybullet.GEOM_CYLINDER]
+    radii = [LID_RADIUS_M, LID_RING_RADIUS_M, 0.015]
+    lengths = [0.005, 0.012, 0.03]
+    positions = [[0, 0, 0.0025], [0, 0, -0.006], [0, 0, 0.02]]
+    collision = pybullet.createCollisionShapeArray(types, radii=radii, lengths=lengths,
+                                                   collisionFramePositions=positions,
+                                                   physicsClientId=client)
+    visual = pybullet.createVisualShapeArray(types, radii=radii, lengths=lengths,
+                                             visualFramePositions=positions,
+                                             rgbaColors=[(0.85, 0.85, 0.3, 1.0), (0.85, 0.85, 0.3, 1.0),
+                                                         (0.1, 0.1, 0.1, 1.0)],
+                                             physicsClientId=client)
+    body = pybullet.createMultiBody(mass_kg, collision, visual, (0, 0, 1.0), physicsClientId=client)
+    pybullet.changeDynamics(body, -1, lateralFriction=0.6, collisionMargin=THIN_MARGIN_M,
+                            physicsClientId=client)
+    return body
+
+
+KNOB_IN_LID = transform(np.array([0.0, 0.0, 0.03]), TOOL_DOWN)
+
+
+class LidPanScene:
+    """Objects: lid (right hand), pot. Skills: see ``skill_names``; Θ is the aim's standoff
+    from the pot's nominal place, (x, y) [m]: the lid is aimed at nominal − Θ."""
+
+    name = "lid_pan"
+    skill_names = ("place_lid", "take_lid_off", "regrasp", "release")
+
+    def __init__(self, params: LidSceneParams, gui: bool = False) -> None:
+        self.params = params
+        self.station = Station(StationSpec(physics=LID_PHYSICS,
+                                           grasp_right=GraspSpec(max_force_n=params.grip_force_n)),
+                               gui=gui)
+        client = self.station.client_id
+        self.pot_world = POT_NOMINAL_WORLD + np.array([*params.pot_offset_m, 0.0])
+        self.station.add_object("pot", _add_pot(client, self.pot_world))
+        self.station.add_object("lid", _add_lid(client, params.lid_mass_kg))
+        self.lid_to_tool = np.linalg.inv(KNOB_IN_LID)
+        if params.lid_on_pot:
+            lid_pose = transform(self.pot_world + [0, 0, POT_HEIGHT_M])
+        else:
+            lid_pose = transform(POT_NOMINAL_WORLD + [-0.05, -0.2, POT_HEIGHT_M + 0.1])
+        put_in_hand(self.station, "right", "lid", lid_pose, self.lid_to_tool)
+
+    def _lid_waypoint(self, lid_position: np.ndarray, duration_s: float) -> Waypoint:
+        return Waypoint(tool_pose_for(transform(lid_position), self.lid_to_tool), duration_s)
+
+    def skill(self, name: str, theta=(0.0, 0.0)):
+        factories = {"place_lid": self.place_lid, "take_lid_off": self.take_lid_off,
+                     "regrasp": lambda _: self.regrasp(), "release": lambda _: self.release()}
+        return factories[name](np.asarray(theta, float))
+
+    def place_lid(self, standoff_m=np.zeros(2)):
+        """Op.1: lift the lid clear, carry it over the aim point, lower it onto the pot."""
+        arm = self.station.arms["right"]
+        aim = POT_NOMINAL_WORLD + np.array([*(-np.asarray(standoff_m, float)), 0.0])
+        rest = aim + [0, 0, POT_HEIGHT_M - 0.002]
+
+        def plan(tool_now: pin.SE3):
+            lid_now = (tool_now.homogeneous @ self.lid_to_tool)[:3, 3]
+            clear_z = max(lid_now[2], POT_HEIGHT_M + 0.06)
+            return [self._lid_waypoint(np.array([*lid_now[:2], clear_z]), 0.6),
+                    self._lid_waypoint(aim + [0, 0, POT_HEIGHT_M + 0.05], 1.0),
+                    self._lid_waypoint(rest, 0.8)]
+        return SkillSequence("place_lid", [
+            CartesianPath("place_lid", arm, plan, self.station.control_period_s),
+            Hold("settle_lid", arm, 0.3, self.station.control_period_s)])
+
+    def take_lid_off(self, standoff_m=np.zeros(2)):
+        """Op.2: lift the lid briskly and set it down beside the pot (the aside place − Θ)."""
+        arm = self.station.arms["right"]
+        aside = POT_NOMINAL_WORLD + ASIDE_OFFSET_WORLD + np.array([*(-np.asarray(standoff_m, float)), 0])
+
+        def plan(tool_now: pin.SE3):
+            lid_now = (tool_now.homogeneous @ self.lid_to_tool)[:3, 3]
+            return [self._lid_waypoint(lid_now + [0, 0, 0.08], 0.35),
+                    self._lid_waypoint(aside + [0, 0, 0.09], 1.0),
+                    self._lid_waypoint(aside + [0, 0, 0.012], 0.6)]
+        return SkillSequence("take_lid_off", [
+            CartesianPath("take_lid_off", arm, plan, self.station.control_period_s),
+            Release("put_lid_down", arm),
+            CartesianPath("retreat", arm, lambda tool: [Waypoint(
+                transform(tool.translation + [0, 0, 0.08], tool.rotation), 0.5)],
+                self.station.control_period_s)])
+
+    def regrasp(self):
+        """Recovery for Op.2: reach for the knob where it is now and grip twice as hard."""
+        arm = self.station.arms["right"]
+        station = self.station
+
+        def plan(_: pin.SE3):
+            position, orientation = station.pose("lid")
+            rotation = np.array(pybullet.getMatrixFromQuaternion(orientation)).reshape(3, 3)
+            knob = transform(position, rotation) @ KNOB_IN_LID
+            above = knob.copy()
+            above[2, 3] += 0.05
+            return [Waypoint(above, 0.8), Waypoint(knob, 0.5)]
+        return SkillSequence("regrasp", [
+            Release("open", arm),
+            CartesianPath("reach_knob", arm, plan, station.control_period_s),
+            Grasp("grip_harder", arm, "lid", max_force_n=2.0 * self.params.grip_force_n)])
+
+    def release(self):
+        arm = self.station.arms["right"]
+        return SkillSequence("release", [
+            Release("release_lid", arm),
+            CartesianPath("retreat", arm, lambda tool: [Waypoint(
+                transform(tool.translation + [0, 0, 0.06], tool.rotation), 0.5)],
+                self.station.control_period_s)])
+
+    # --- ground truth (evaluation only) -------------------------------------------------------
+    def lid_seated(self) -> bool:
+        position, orientation = self.station.pose("lid")
+        tilt = np.arccos(np.clip(np.array(pybullet.getMatrixFromQuaternion(orientation))[8], -1, 1))
+        centred = np.linalg.norm(position[:2] - self.pot_world[:2]) < 0.006
+        return centred and tilt < np.radians(3.0) and self.station.in_contact("lid", "pot")
+
+    def lid_off(self) -> bool:
+        position = self.station.pose("lid")[0]
+        return not self.station.in_contact("lid", "pot") and \
+            np.linalg.norm(position[:2] - self.pot_world[:2]) > POT_RADIUS_M + LID_RADIUS_M
