@@ -160,6 +160,11 @@ class Station:
             pybullet.stepSimulation(physicsClientId=self.client_id)
         self._steps += self.spec.physics.substeps
 
+    def settle(self, duration_s: float = 0.25) -> None:
+        """Let a freshly built scene come to rest (things dropped into place, grasps taken up)."""
+        for _ in range(max(1, round(duration_s / self.control_period_s))):
+            self.step_control()
+
     # --- camera -------------------------------------------------------------------------------
     def render(self) -> Frame:
         return render(self.client_id, self.spec.camera)

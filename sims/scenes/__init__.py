@@ -1,0 +1,46 @@
+"""The registry of scenes, by name. Each scene is built from seeded parameters:
+
+    params = entry.sample_params(rng)          # np.random.Generator: what varies per seed
+    scene = entry.build(params, gui=False)     # owns a Station; scene.station.close() ends it
+    skill = scene.skill(name, theta)           # one of scene.skill_names, with policy Θ
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from sims.scenes import egg_spatula, insertion, lid_pan
+
+
+@dataclass(frozen=True)
+class SceneEntry:
+    name: str
+    description: str
+    sample_params: Callable[[np.random.Generator], object]
+    build: Callable[..., object]
+    skill_names: tuple[str, ...]
+    objects: tuple[str, ...]
+
+
+SCENES: dict[str, SceneEntry] = {
+    entry.name: entry for entry in (
+        SceneEntry("egg_spatula", "serve a fried egg from a pan onto a dish with a spatula (Op.5, 4, 3, 6)",
+                   egg_spatula.sample_params, egg_spatula.EggSpatulaScene,
+                   egg_spatula.EggSpatulaScene.skill_names, ("spatula", "egg", "pan", "dish")),
+        SceneEntry("file_folder", "put a file into a folder held in the other hand (Op.7)",
+                   insertion.sample_params, insertion.FileFolderScene,
+                   insertion.FileFolderScene.skill_names, ("file", "folder")),
+        SceneEntry("sleeve_card", "slide a sleeve over a card held in the other hand (Op.8)",
+                   insertion.sample_params, insertion.SleeveCardScene,
+                   insertion.SleeveCardScene.skill_names, ("sleeve", "card")),
+        SceneEntry("lid_on_pan", "put a lid on a pot (Op.1)",
+                   lambda rng: lid_pan.sample_params(rng, lid_on_pot=False), lid_pan.LidPanScene,
+                   lid_pan.LidPanScene.skill_names, ("lid", "pot")),
+        SceneEntry("lid_off_pan", "take a lid off a pot and set it aside (Op.2)",
+                   lambda rng: lid_pan.sample_params(rng, lid_on_pot=True), lid_pan.LidPanScene,
+                   lid_pan.LidPanScene.skill_names, ("lid", "pot")),
+    )
+}

@@ -90,6 +90,7 @@ class EggSpatulaScene:
         self.pan_to_tool = np.linalg.inv(transform(pan_handle_end_local(self.pan_spec),
                                                    TOOL_DOWN @ pin.rpy.rpyToMatrix(0, 0, -np.pi / 2)))
         put_in_hand(self.station, "left", "pan", transform(PAN_CENTRE_WORLD), self.pan_to_tool)
+        self.station.settle()
 
     # --- geometry ---------------------------------------------------------------------------
     def _pan_surface_z(self) -> float:

@@ -128,6 +128,7 @@ class LidPanScene:
         else:
             lid_pose = transform(POT_NOMINAL_WORLD + [-0.05, -0.2, POT_HEIGHT_M + 0.1])
         put_in_hand(self.station, "right", "lid", lid_pose, self.lid_to_tool)
+        self.station.settle()
 
     def _lid_waypoint(self, lid_position: np.ndarray, duration_s: float) -> Waypoint:
         return Waypoint(tool_pose_for(transform(lid_position), self.lid_to_tool), duration_s)

@@ -1,0 +1,81 @@
+"""The station: Pinocchio agrees with PyBullet, grasps hold, faults are named, lifetime."""
+
+import numpy as np
+import pinocchio as pin
+import pybullet
+import pytest
+
+from sims.parts import add_box
+from sims.station import Station, UnknownObject
+
+
+@pytest.fixture
+def station():
+    with Station() as built:
+        yield built
+
+
+def test_pinocchio_tool_pose_matches_pybullet_for_random_postures(station):
+    arm = station.arms["left"]
+    rng = np.random.default_rng(2)
+    for _ in range(5):
+        q = rng.uniform(arm.kinematics.lower_rad, arm.kinematics.upper_rad)
+        arm.reset(q)
+        position, orientation = pybullet.getLinkState(arm.body_id, arm.tool_link_index,
+                                                      computeForwardKinematics=True,
+                                                      physicsClientId=station.client_id)[4:6]
+        expected = arm.kinematics.transform_tool_to_world(q)
+        np.testing.assert_allclose(position, expected.translation, atol=1e-6)
+        rotation = np.array(pybullet.getMatrixFromQuaternion(orientation)).reshape(3, 3)
+        assert np.linalg.norm(pin.log3(expected.rotation.T @ rotation)) < 1e-6
+
+
+def test_grasped_object_follows_the_hand(station):
+    arm = station.arms["right"]
+    tool = arm.kinematics.transform_tool_to_world(arm.joint_positions_rad())
+    box = add_box(station.client_id, (0.02, 0.02, 0.02), 0.1, tuple(tool.translation - [0, 0, 0.03]))
+    station.add_object("box", box)
+    arm.grasp("box")
+    q_target = arm.joint_positions_rad() + np.array([0.3, 0, 0, 0, 0, 0, 0])
+    arm.command_joint_positions(q_target)
+    before = station.pose("box")[0] - tool.translation
+    for _ in range(200):
+        station.step_control()
+    tool_after = arm.kinematics.transform_tool_to_world(arm.joint_positions_rad())
+    after = station.pose("box")[0] - tool_after.translation
+    assert np.linalg.norm(tool_after.translation - tool.translation) > 0.05
+    np.testing.assert_allclose(np.linalg.norm(after), np.linalg.norm(before), atol=0.003)
+    assert arm.held_object() == "box"
+    arm.release()
+    assert arm.held_object() is None
+
+
+def test_object_below_the_table_is_a_named_fault(station):
+    station.add_object("cube", add_box(station.client_id, (0.02, 0.02, 0.02), 0.1, (0.3, 0.0, 0.05)))
+    assert station.faults() == []
+    pybullet.resetBasePositionAndOrientation(station.body("cube"), (0.3, 0.0, -0.4), (0, 0, 0, 1),
+                                             physicsClientId=station.client_id)
+    (fault,) = station.faults()
+    assert fault.object_name == "cube" and "fell off the table" in fault.reason
+
+
+def test_object_far_away_is_a_named_fault(station):
+    station.add_object("cube", add_box(station.client_id, (0.02, 0.02, 0.02), 0.1, (3.0, 0.0, 0.05)))
+    (fault,) = station.faults()
+    assert fault.object_name == "cube" and "left the station" in fault.reason
+
+
+def test_unknown_object_lists_the_scene_objects(station):
+    station.add_object("cube", add_box(station.client_id, (0.02, 0.02, 0.02), 0.1, (0.3, 0.0, 0.05)))
+    with pytest.raises(UnknownObject, match="objects: cube"):
+        station.body("egg")
+
+
+def test_time_advances_by_control_periods_and_close_is_idempotent():
+    station = Station()
+    for _ in range(3):
+        station.step_control()
+    assert station.time_s == pytest.approx(3 * station.control_period_s)
+    station.close()
+    station.close()
+    assert station.client_id == -1
