@@ -11,16 +11,13 @@ from sims.scenes.insertion import FileFolderScene, Individual, sample_params as 
 from skills.motion import run_to_end
 from skills.skill import SkillStatus
 
-FIRST_SKILL = {"egg_spatula": ("scoop", 0.0), "file_folder": ("insert", -6.0),
-               "sleeve_card": ("insert", -6.0), "lid_on_pan": ("place_lid", (0.0, 0.0)),
-               "lid_off_pan": ("take_lid_off", (0.0, 0.0))}
 
 
 def final_state(name, seed, control_steps=150):
     entry = SCENES[name]
     scene = entry.build(entry.sample_params(np.random.default_rng(seed)))
     try:
-        skill_name, theta = FIRST_SKILL[name]
+        skill_name, theta = entry.first_skill
         skill = scene.skill(skill_name, theta)
         skill.start()
         for _ in range(control_steps):
