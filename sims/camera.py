@@ -87,10 +87,11 @@ def render(client_id: int, camera: CameraSpec, light: Light = Light()) -> Frame:
     return Frame(rgb=rgb, body_id=body_id, link_index=link_index)
 
 
-def render_alone(client_id: int, camera: CameraSpec, body_id: int,
-                 light: Light = Light()) -> ObjectView:
+def render_alone(client_id: int, camera: CameraSpec, body_id: int, light: Light = Light(),
+                 links: tuple[int, ...] | None = None) -> ObjectView:
     """The body's template: its appearance and whole (amodal) mask with every other body hidden.
 
+    links: only these links' pixels form the mask (−1 is the base); None: the whole body.
     Other bodies are hidden by a transparent colour and restored after, so physics is untouched.
     """
     hidden = []
@@ -107,4 +108,7 @@ def render_alone(client_id: int, camera: CameraSpec, body_id: int,
     finally:
         for other_id, link, rgba in hidden:
             pybullet.changeVisualShape(other_id, link, rgbaColor=rgba, physicsClientId=client_id)
-    return ObjectView(mask=frame.body_id == body_id, appearance=frame.rgb)
+    mask = frame.body_id == body_id
+    if links is not None:
+        mask &= np.isin(frame.link_index, links)
+    return ObjectView(mask=mask, appearance=frame.rgb)

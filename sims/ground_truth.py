@@ -21,13 +21,16 @@ def true_relation(body_id_image: np.ndarray, body_a: int, mask_a: np.ndarray, bo
     A body counts as seen in the overlap when at least ``min_visible_px`` pixels of the overlap,
     away from its edge (the outermost pixel ring is left out), show it: along a long edge of a
     thin sheet, rasterisation shows a few pixels of whatever lies beneath, which does not make
-    a pair mutual. None: the overlap exists but a third body hides all of it.
+    a pair mutual. An overlap with no pixel away from its edge is contact, independent. None:
+    the overlap exists but a third body hides all of it.
     """
     overlap = mask_a & mask_b
     if not overlap.any():
         return Relation.INDEPENDENT
     inner = cv2.erode(overlap.astype(np.uint8), np.ones((3, 3), np.uint8),
                       borderType=cv2.BORDER_CONSTANT, borderValue=0).astype(bool)
+    if not inner.any():  # regions that only touch along an edge
+        return Relation.INDEPENDENT
     seen_a = np.count_nonzero(inner & (body_id_image == body_a)) >= min_visible_px
     seen_b = np.count_nonzero(inner & (body_id_image == body_b)) >= min_visible_px
     if seen_a and seen_b:

@@ -99,6 +99,7 @@ class Station:
                                            physicsClientId=client)
         self._objects: dict[str, int] = {}
         self.table_id = self._add_table()
+        self._objects["table"] = self.table_id
         self.arms = {
             "left": PandaArm(client, "left", spec.transform_left_base_to_world, self.body, spec.grasp_left),
             "right": PandaArm(client, "right", spec.transform_right_base_to_world, self.body,
@@ -169,9 +170,10 @@ class Station:
     def render(self) -> Frame:
         return render(self.client_id, self.spec.camera)
 
-    def template(self, name: str) -> ObjectView:
-        """The object's appearance and amodal mask, rendered alone (no other body drawn)."""
-        return render_alone(self.client_id, self.spec.camera, self.body(name))
+    def template(self, name: str, links: tuple[int, ...] | None = None) -> ObjectView:
+        """The object's appearance and amodal mask, rendered alone (no other body drawn);
+        ``links`` restricts the mask to those links (−1: the base)."""
+        return render_alone(self.client_id, self.spec.camera, self.body(name), links=links)
 
     # --- ground truth (evaluation and logs only) ----------------------------------------------
     def in_contact(self, name_a: str, name_b: str) -> bool:

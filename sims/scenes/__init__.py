@@ -24,24 +24,33 @@ class SceneEntry:
     skill_names: tuple[str, ...]
     objects: tuple[str, ...]
     first_skill: tuple[str, object]  # the scene's operation and its default Θ, for demos and benches
+    regions: dict[str, tuple[str, tuple[int, ...] | None]]  # region name -> (object, links; None: all)
+    truths: tuple[str, ...]  # names of the scene's ground-truth predicates (evaluation only)
 
 
 SCENES: dict[str, SceneEntry] = {
     entry.name: entry for entry in (
         SceneEntry("egg_spatula", "serve a fried egg from a pan onto a dish with a spatula (Op.5, 4, 3, 6)",
                    egg_spatula.sample_params, egg_spatula.EggSpatulaScene,
-                   egg_spatula.EggSpatulaScene.skill_names, ("spatula", "egg", "pan", "dish"), ("scoop", 0.0)),
+                   egg_spatula.EggSpatulaScene.skill_names, ("spatula", "egg", "pan", "dish"), ("scoop", 0.0),
+                   {"spatula": ("spatula", None), "spatula.blade": ("spatula", (-1,)),
+                    "egg": ("egg", None), "pan": ("pan", None), "dish": ("dish", None)},
+                   ("egg_on_spatula", "egg_on_dish")),
         SceneEntry("file_folder", "put a file into a folder held in the other hand (Op.7)",
                    insertion.sample_params, insertion.FileFolderScene,
-                   insertion.FileFolderScene.skill_names, ("file", "folder"), ("insert", -6.0)),
+                   insertion.FileFolderScene.skill_names, ("file", "folder"), ("insert", -6.0),
+                   {"file": ("file", None), "folder": ("folder", None)}, ("inside",)),
         SceneEntry("sleeve_card", "slide a sleeve over a card held in the other hand (Op.8)",
                    insertion.sample_params, insertion.SleeveCardScene,
-                   insertion.SleeveCardScene.skill_names, ("sleeve", "card"), ("insert", -6.0)),
+                   insertion.SleeveCardScene.skill_names, ("sleeve", "card"), ("insert", -6.0),
+                   {"sleeve": ("sleeve", None), "card": ("card", None)}, ("inside",)),
         SceneEntry("lid_on_pan", "put a lid on a pot (Op.1)",
                    lambda rng: lid_pan.sample_params(rng, lid_on_pot=False), lid_pan.LidPanScene,
-                   lid_pan.LidPanScene.skill_names, ("lid", "pot"), ("place_lid", (0.0, 0.0))),
+                   lid_pan.LidPanScene.skill_names, ("lid", "pot"), ("place_lid", (0.0, 0.0)),
+                   {"lid": ("lid", None), "pot": ("pot", None), "table": ("table", None)}, ("lid_seated", "lid_off")),
         SceneEntry("lid_off_pan", "take a lid off a pot and set it aside (Op.2)",
                    lambda rng: lid_pan.sample_params(rng, lid_on_pot=True), lid_pan.LidPanScene,
-                   lid_pan.LidPanScene.skill_names, ("lid", "pot"), ("take_lid_off", (0.0, 0.0))),
+                   lid_pan.LidPanScene.skill_names, ("lid", "pot"), ("take_lid_off", (0.0, 0.0)),
+                   {"lid": ("lid", None), "pot": ("pot", None), "table": ("table", None)}, ("lid_seated", "lid_off")),
     )
 }

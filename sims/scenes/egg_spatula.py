@@ -142,22 +142,24 @@ class EggSpatulaScene:
         return CartesianPath("scoop", self.station.arms["right"], plan, period)
 
     def lift(self, height_m: float = 0.08):
-        """Op.4. Tip the blade's front up and raise it by Θ = height_m."""
+        """Op.4. Tip the blade's front up, raise it by Θ = height_m and carry it 6 cm towards the
+        dish, so the camera sees whether the egg moves with the blade."""
         arm = self.station.arms["right"]
 
         def plan(tool_now: pin.SE3):
             blade = tool_now.homogeneous @ self.spatula_to_tool
             centre = blade[:3, 3]
             return [self._spatula_waypoint(self._blade_pose(centre + [-0.005, 0, 0.01], -0.1), 0.5),
-                    self._spatula_waypoint(self._blade_pose(centre + [-0.01, 0, height_m], -0.1), 1.0)]
+                    self._spatula_waypoint(self._blade_pose(centre + [-0.01, 0, height_m], -0.1), 1.0),
+                    self._spatula_waypoint(self._blade_pose(centre + [-0.01, -0.06, height_m], -0.1), 0.8)]
         return CartesianPath("lift", arm, plan, self.station.control_period_s, settle_s=0.5)
 
     def place_on_dish(self, standoff_m: float = 0.0):
-        """Op.3. Carry the egg over the dish's nominal centre (the blade's centre ``standoff_m``
-        short of it along −y), lower it and tip the front down so the egg slides off."""
+        """Op.3. Carry the egg over the dish's nominal centre less Θ = standoff_m along y, lower
+        it and tip the front down so the egg slides off."""
         arm = self.station.arms["right"]
-        over = DISH_CENTRE_WORLD + np.array([0.0, standoff_m, 0.09])
-        low = DISH_CENTRE_WORLD + np.array([0.0, standoff_m, 0.03])
+        over = DISH_CENTRE_WORLD + np.array([0.0, -standoff_m, 0.09])
+        low = DISH_CENTRE_WORLD + np.array([0.0, -standoff_m, 0.03])
 
         def plan(_: pin.SE3):
             return [self._spatula_waypoint(self._blade_pose(over, -0.1), 1.5),
@@ -200,6 +202,9 @@ class EggSpatulaScene:
             CartesianPath("shake", left, shake, period, settle_s=0.4)])
 
     # --- ground truth (evaluation only) -------------------------------------------------------
+    def ground_truth(self) -> dict[str, bool]:
+        return {"egg_on_spatula": bool(self.egg_on_spatula()), "egg_on_dish": bool(self.egg_on_dish())}
+
     def egg_on_spatula(self) -> bool:
         station = self.station
         egg_z = station.pose("egg")[0][2]

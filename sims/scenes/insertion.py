@@ -25,6 +25,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 import pinocchio as pin
 
+from perception.hierarchy import Relation
 from sims.panda import GraspSpec
 from sims.parts import FolderSpec, add_box, add_folder
 from sims.scenes.holding import TOOL_DOWN, put_in_hand, tool_pose_for, transform
@@ -162,6 +163,11 @@ class InsertionScene:
                     Waypoint(tool_pose_for(self._moving_pose(bend_deg, 0.0), self.moving_to_tool), 0.5),
                     Waypoint(tool_pose_for(self._moving_pose(bend_deg, SLIDE_M), self.moving_to_tool), 1.5)]
         return CartesianPath("insert", arm, plan, self.station.control_period_s)
+
+
+    def ground_truth(self) -> dict[str, bool]:
+        """Evaluation only: ``inside`` when the segmentation shows the pair mutual."""
+        return {"inside": self.station.true_relation(self.moving, self.still) is Relation.MUTUAL}
 
 
 class FileFolderScene(InsertionScene):

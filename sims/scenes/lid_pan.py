@@ -111,7 +111,7 @@ class LidPanScene:
     from the pot's nominal place, (x, y) [m]: the lid is aimed at nominal − Θ."""
 
     name = "lid_pan"
-    skill_names = ("place_lid", "take_lid_off", "regrasp", "release")
+    skill_names = ("place_lid", "take_lid_off", "grip_harder")
 
     def __init__(self, params: LidSceneParams, gui: bool = False) -> None:
         self.params = params
@@ -128,6 +128,9 @@ class LidPanScene:
         else:
             lid_pose = transform(POT_NOMINAL_WORLD + [-0.05, -0.2, POT_HEIGHT_M + 0.1])
         put_in_hand(self.station, "right", "lid", lid_pose, self.lid_to_tool)
+        self._lid_start = lid_pose[:3, 3].copy()
+        self._lid_last_known = self._lid_start.copy()
+        self._grip_force_n = params.grip_force_n
         self.station.settle()
 
     def _lid_waypoint(self, lid_position: np.ndarray, duration_s: float) -> Waypoint:
@@ -135,68 +138,72 @@ class LidPanScene:
 
     def skill(self, name: str, theta=(0.0, 0.0)):
         factories = {"place_lid": self.place_lid, "take_lid_off": self.take_lid_off,
-                     "regrasp": lambda _: self.regrasp(), "release": lambda _: self.release()}
+                     "grip_harder": lambda _: self.grip_harder()}
         return factories[name](np.asarray(theta, float))
 
-    def place_lid(self, standoff_m=np.zeros(2)):
-        """Op.1: lift the lid clear, carry it over the aim point, lower it onto the pot."""
+    def _take_hold(self, period: float) -> list:
+        """If the hand is empty, reach for the knob where the robot last left the lid and grip.
+        The robot knows only where it put the lid, not where the lid went after."""
         arm = self.station.arms["right"]
+        if arm.held_object() == "lid":
+            return []
+        knob = transform(self._lid_last_known + [0, 0, 0.03], TOOL_DOWN)
+        above = knob.copy()
+        above[2, 3] += 0.06
+        return [CartesianPath("reach_knob", arm, lambda _: [Waypoint(above, 0.8), Waypoint(knob, 0.5)], period),
+                Grasp("grip_knob", arm, "lid", max_force_n=self._grip_force_n)]
+
+    def _let_go(self, period: float) -> list:
+        arm = self.station.arms["right"]
+        return [Release("release_lid", arm),
+                CartesianPath("retreat", arm, lambda tool: [Waypoint(
+                    transform(tool.translation + [0, 0, 0.08], tool.rotation), 0.5)], period)]
+
+    def place_lid(self, standoff_m=np.zeros(2)):
+        """Op.1: (re)take the lid, carry it over the aim point (nominal − Θ), lower it onto the
+        pot, let go and withdraw the hand."""
+        arm, period = self.station.arms["right"], self.station.control_period_s
         aim = POT_NOMINAL_WORLD + np.array([*(-np.asarray(standoff_m, float)), 0.0])
         rest = aim + [0, 0, POT_HEIGHT_M - 0.002]
 
         def plan(tool_now: pin.SE3):
             lid_now = (tool_now.homogeneous @ self.lid_to_tool)[:3, 3]
-            clear_z = max(lid_now[2], POT_HEIGHT_M + 0.06)
+            clear_z = max(lid_now[2], POT_HEIGHT_M) + 0.06
+            self._lid_last_known = rest.copy()
             return [self._lid_waypoint(np.array([*lid_now[:2], clear_z]), 0.6),
                     self._lid_waypoint(aim + [0, 0, POT_HEIGHT_M + 0.05], 1.0),
                     self._lid_waypoint(rest, 0.8)]
-        return SkillSequence("place_lid", [
-            CartesianPath("place_lid", arm, plan, self.station.control_period_s),
-            Hold("settle_lid", arm, 0.3, self.station.control_period_s)])
+        return SkillSequence("place_lid", self._take_hold(period) + [
+            CartesianPath("lower_lid", arm, plan, period), Hold("settle_lid", arm, 0.3, period)]
+            + self._let_go(period))
 
     def take_lid_off(self, standoff_m=np.zeros(2)):
-        """Op.2: lift the lid briskly and set it down beside the pot (the aside place − Θ)."""
-        arm = self.station.arms["right"]
+        """Op.2: (re)take the lid, lift it briskly and set it down beside the pot, at the aside
+        place − Θ; let go and withdraw the hand."""
+        arm, period = self.station.arms["right"], self.station.control_period_s
         aside = POT_NOMINAL_WORLD + ASIDE_OFFSET_WORLD + np.array([*(-np.asarray(standoff_m, float)), 0])
 
         def plan(tool_now: pin.SE3):
             lid_now = (tool_now.homogeneous @ self.lid_to_tool)[:3, 3]
+            self._lid_last_known = aside + [0, 0, 0.012]
             return [self._lid_waypoint(lid_now + [0, 0, 0.08], 0.35),
                     self._lid_waypoint(aside + [0, 0, 0.09], 1.0),
                     self._lid_waypoint(aside + [0, 0, 0.012], 0.6)]
-        return SkillSequence("take_lid_off", [
-            CartesianPath("take_lid_off", arm, plan, self.station.control_period_s),
-            Release("put_lid_down", arm),
-            CartesianPath("retreat", arm, lambda tool: [Waypoint(
-                transform(tool.translation + [0, 0, 0.08], tool.rotation), 0.5)],
-                self.station.control_period_s)])
+        return SkillSequence("take_lid_off", self._take_hold(period) + [
+            CartesianPath("lift_lid_aside", arm, plan, period)] + self._let_go(period))
 
-    def regrasp(self):
-        """Recovery for Op.2: reach for the knob where it is now and grip twice as hard."""
+    def grip_harder(self):
+        """Recovery for Op.2: open the hand; the next grip on the knob squeezes twice as hard.
+        Where the lid dropped back is where the robot took it from."""
         arm = self.station.arms["right"]
-        station = self.station
-
-        def plan(_: pin.SE3):
-            position, orientation = station.pose("lid")
-            rotation = np.array(pybullet.getMatrixFromQuaternion(orientation)).reshape(3, 3)
-            knob = transform(position, rotation) @ KNOB_IN_LID
-            above = knob.copy()
-            above[2, 3] += 0.05
-            return [Waypoint(above, 0.8), Waypoint(knob, 0.5)]
-        return SkillSequence("regrasp", [
-            Release("open", arm),
-            CartesianPath("reach_knob", arm, plan, station.control_period_s),
-            Grasp("grip_harder", arm, "lid", max_force_n=2.0 * self.params.grip_force_n)])
-
-    def release(self):
-        arm = self.station.arms["right"]
-        return SkillSequence("release", [
-            Release("release_lid", arm),
-            CartesianPath("retreat", arm, lambda tool: [Waypoint(
-                transform(tool.translation + [0, 0, 0.06], tool.rotation), 0.5)],
-                self.station.control_period_s)])
+        self._grip_force_n = 2.0 * self.params.grip_force_n
+        self._lid_last_known = self._lid_start.copy()
+        return Release("open_hand", arm)
 
     # --- ground truth (evaluation only) -------------------------------------------------------
+    def ground_truth(self) -> dict[str, bool]:
+        return {"lid_seated": bool(self.lid_seated()), "lid_off": bool(self.lid_off())}
+
     def lid_seated(self) -> bool:
         position, orientation = self.station.pose("lid")
         tilt = np.arccos(np.clip(np.array(pybullet.getMatrixFromQuaternion(orientation))[8], -1, 1))

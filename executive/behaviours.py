@@ -1,0 +1,174 @@
+"""Leaf behaviours of an operation's tree: skills, recovery, looks and checks.
+
+Lifecycle (py_trees): ``initialise`` when a leaf starts (first tick, or again after a reset),
+``update`` once per tick, ``terminate`` when it ends or is interrupted. A skill leaf advances its
+skill by one control period per tick, never more, so a tick never blocks; the runner steps the
+world between ticks. Check leaves ask perception (executive.eye) — never the simulator's state.
+
+Every leaf of a step reads and writes that step's blackboard namespace ``/<step id>``:
+theta, epsilon, attempt (written by the policy loop), relation, delta_m, delta_norm_m,
+look_before (written by checks and looks).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import py_trees
+from py_trees.common import Access, Status
+
+from executive.context import RunContext
+from executive.policy import goal_met
+from executive.specs import StepSpec
+from skills.skill import SkillStatus
+
+_SKILL_STATUS = {SkillStatus.RUNNING: Status.RUNNING, SkillStatus.SUCCEEDED: Status.SUCCESS,
+                 SkillStatus.FAILED: Status.FAILURE}
+
+
+def step_blackboard(behaviour: py_trees.behaviour.Behaviour, step: StepSpec, reads=(), writes=()):
+    client = behaviour.attach_blackboard_client(name=behaviour.name, namespace=f"/{step.id}")
+    for key in reads:
+        client.register_key(key, access=Access.READ)
+    for key in writes:
+        client.register_key(key, access=Access.WRITE)
+    return client
+
+
+def theta_argument(theta: np.ndarray):
+    """Θ as the skill takes it: a number when it has one entry."""
+    return float(theta[0]) if theta.size == 1 else theta.copy()
+
+
+class SkillAction(py_trees.behaviour.Behaviour):
+    """Runs a scene skill with the step's current Θ. Ports: the step's ``skill``."""
+
+    def __init__(self, name: str, step: StepSpec, context: RunContext, skill_name: str,
+                 takes_theta: bool = True) -> None:
+        super().__init__(name)
+        self.step, self.context, self.skill_name = step, context, skill_name
+        self.takes_theta = takes_theta
+        self.blackboard = step_blackboard(self, step, reads=("theta",))
+        self.skill = None
+
+    def initialise(self) -> None:
+        theta = self.blackboard.theta if self.takes_theta else np.asarray(self.step.params["theta0"], float)
+        self.skill = self.context.scene.skill(self.skill_name, theta_argument(np.atleast_1d(theta)))
+        self.skill.start()
+
+    def update(self) -> Status:
+        feedback = self.skill.step()
+        self.feedback_message = feedback.message
+        return _SKILL_STATUS[feedback.status]
+
+    def terminate(self, new_status: Status) -> None:
+        if new_status is Status.INVALID and self.skill is not None and self.status is Status.RUNNING:
+            self.skill.cancel()
+
+
+class RecoveryAction(SkillAction):
+    """The step's recovery skill, before every attempt but the first; succeeds at once otherwise."""
+
+    def __init__(self, name: str, step: StepSpec, context: RunContext) -> None:
+        super().__init__(name, step, context, step.recovery or "", takes_theta=False)
+        self.attempt_board = step_blackboard(self, step, reads=("attempt",))
+        self._skip = True
+
+    def initialise(self) -> None:
+        self._skip = self.step.recovery is None or not self.context.recovery or self.attempt_board.attempt <= 1
+        if not self._skip:
+            super().initialise()
+
+    def update(self) -> Status:
+        if self._skip:
+            self.feedback_message = "no recovery before the first attempt" if self.step.recovery else "no recovery"
+            return Status.SUCCESS
+        return super().update()
+
+
+class Look(py_trees.behaviour.Behaviour):
+    """Remembers where the check's pair is now, on the contact plane (for an accompany check)."""
+
+    def __init__(self, name: str, step: StepSpec, context: RunContext) -> None:
+        super().__init__(name)
+        self.step, self.context = step, context
+        self.blackboard = step_blackboard(self, step, writes=("look_before",))
+
+    def update(self) -> Status:
+        region_a, region_b = (self.step.bindings[role] for role in self.step.template.check.pair)
+        self.blackboard.look_before = self.context.eye.centroids_on_plane(
+            region_a, region_b, self.step.delta.plane_z_m)
+        self.feedback_message = f"{region_a} and {region_b} located"
+        return Status.SUCCESS
+
+
+class HierarchyCheck(py_trees.behaviour.Behaviour):
+    """SUCCESS when the camera shows the operation's goal: the expected relation of the pair
+    with |δ| < δ0 (aligned), or independent with |δ| > δ0 (apart). Writes S and δ either way."""
+
+    def __init__(self, name: str, step: StepSpec, context: RunContext) -> None:
+        super().__init__(name)
+        self.step, self.context = step, context
+        self.blackboard = step_blackboard(self, step, reads=("attempt",),
+                                          writes=("relation", "delta_m", "delta_norm_m"))
+
+    def update(self) -> Status:
+        check = self.step.template.check
+        region_a, region_b = (self.step.bindings[role] for role in check.pair)
+        label = f"{self.step.id} #{self.blackboard.attempt}: {region_a} vs {region_b}"
+        observation = self.context.eye.check_pair(region_a, region_b, self.step.delta, label)
+        self.blackboard.relation = observation.relation
+        self.blackboard.delta_m = observation.delta_m
+        self.blackboard.delta_norm_m = observation.delta_norm_m
+        met = goal_met(check.goal, observation.relation, check.expect, observation.delta_norm_m,
+                       self.step.params["delta0_m"])
+        evidence = None if observation.result is None else {
+            "overlap_px": observation.result.overlap_px, "votes_a_px": observation.result.votes_a_px,
+            "votes_b_px": observation.result.votes_b_px, "ignored_px": observation.result.ignored_px,
+            "conclusive": observation.result.conclusive}
+        self.context.events.append({
+            "event": "check", "step": self.step.id, "attempt": self.blackboard.attempt,
+            "pair": [region_a, region_b], "relation": observation.relation.value,
+            "expected": None if check.expect is None else check.expect.value, "goal": check.goal,
+            "delta_m": observation.delta_m.tolist(), "goal_met": met, "evidence": evidence,
+            "frame": observation.frame_path, "regions": self.context.eye.mode})
+        want = check.expect.value if check.expect else check.goal
+        delta_text = "" if observation.delta_norm_m is None else f", |δ| = {observation.delta_norm_m * 1e3:.0f} mm"
+        self.feedback_message = f"S = {observation.relation.value}{delta_text} (want {want})"
+        return Status.SUCCESS if met else Status.FAILURE
+
+
+class AccompanyCheck(py_trees.behaviour.Behaviour):
+    """Op.4's check, as the paper confirms lifting: B moved with A since the step's look.
+
+    SUCCESS when A moved at least ``min_motion_m`` and B's displacement differs from A's by less
+    than δ0 [m]. δ is B's displacement minus A's.
+    """
+
+    min_motion_m = 0.02
+
+    def __init__(self, name: str, step: StepSpec, context: RunContext) -> None:
+        super().__init__(name)
+        self.step, self.context = step, context
+        self.blackboard = step_blackboard(self, step, reads=("attempt", "look_before"),
+                                          writes=("relation", "delta_m", "delta_norm_m"))
+
+    def update(self) -> Status:
+        region_a, region_b = (self.step.bindings[role] for role in self.step.template.check.pair)
+        before = self.blackboard.look_before
+        after = self.context.eye.centroids_on_plane(region_a, region_b, self.step.delta.plane_z_m)
+        moved_a, moved_b = after[0] - before[0], after[1] - before[1]
+        lag = moved_b - moved_a
+        lag_m = float(np.linalg.norm(lag[:2])) if np.all(np.isfinite(lag)) else float("inf")
+        moved_m = float(np.linalg.norm(moved_a[:2])) if np.all(np.isfinite(moved_a)) else 0.0
+        met = moved_m >= self.min_motion_m and lag_m < self.step.params["delta0_m"]
+        self.blackboard.relation = None
+        self.blackboard.delta_m = np.zeros(0)
+        self.blackboard.delta_norm_m = lag_m
+        self.context.events.append({
+            "event": "check", "step": self.step.id, "attempt": self.blackboard.attempt,
+            "pair": [region_a, region_b], "relation": "accompanied" if met else "left_behind",
+            "expected": "accompanied", "goal": "accompany", "delta_m": lag[:2].tolist(),
+            "goal_met": met, "moved_a_m": moved_m, "frame": None, "regions": self.context.eye.mode})
+        self.feedback_message = (f"{region_a} moved {moved_m * 1e3:.0f} mm, {region_b} lagged "
+                                 f"{lag_m * 1e3:.0f} mm" + (" (moved with it)" if met else ""))
+        return Status.SUCCESS if met else Status.FAILURE

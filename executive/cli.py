@@ -1,0 +1,120 @@
+"""The command line: ``executive run | validate | inspect | ops`` (also ``python -m executive``).
+
+Exit codes: 0 the tree succeeded (or the files are valid), 1 the tree failed, 2 bad input —
+printed as ``PATH:LINE:COL: message``, never as a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from contextlib import contextmanager
+from pathlib import Path
+
+from executive.errors import TaskFileError
+
+EXIT_SUCCESS, EXIT_FAILURE, EXIT_BAD_INPUT = 0, 1, 2
+
+
+@contextmanager
+def _quiet_native_output():
+    """PyBullet's C code prints to the process's stdout and stderr (its build time on import,
+    notes while running); keep both for our own lines."""
+    sys.stdout.flush()
+    sys.stderr.flush()
+    saved = [os.dup(1), os.dup(2)]
+    with open(os.devnull, "w") as devnull:
+        os.dup2(devnull.fileno(), 1)
+        os.dup2(devnull.fileno(), 2)
+        try:
+            yield
+        finally:
+            sys.stdout.flush()
+            sys.stderr.flush()
+            for descriptor, copy in zip((1, 2), saved):
+                os.dup2(copy, descriptor)
+                os.close(copy)
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="executive", description="Behaviour-tree executive for "
+                                     "manipulation whose contact matters, checked by the camera.")
+    commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    run = commands.add_parser("run", help="run a task in simulation")
+    run.add_argument("task", type=Path, metavar="TASK.yaml")
+    run.add_argument("--seed", type=int, default=0, help="picks the scene's parameters (default 0)")
+    run.add_argument("--gui", action="store_true", help="open the PyBullet window")
+    run.add_argument("--out", type=Path, default=None, help="output folder (default runs/<task>-seed<N>)")
+    run.add_argument("--no-recovery", action="store_true", help="one attempt per operation (open loop)")
+    validate = commands.add_parser("validate", help="check task files without running them")
+    validate.add_argument("tasks", type=Path, nargs="+", metavar="TASK.yaml")
+    inspect = commands.add_parser("inspect", help="show a run's tree at a tick and its attempts")
+    inspect.add_argument("log", type=Path, metavar="LOG")
+    inspect.add_argument("--tick", type=int, default=None, help="the tick to draw (default: the last)")
+    commands.add_parser("ops", help="list the eight operation templates")
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    with _quiet_native_output():
+        import executive.runner  # noqa: F401  (imports PyBullet, which prints)
+    from executive.inspect import LogError
+    try:
+        return _COMMANDS[args.command](args)
+    except (TaskFileError, LogError) as error:
+        print(error, file=sys.stderr)
+        return EXIT_BAD_INPUT
+
+
+def _ops(args: argparse.Namespace) -> int:
+    from executive.loader import load_op_templates
+    for template in sorted(load_op_templates().values(), key=lambda t: t.number):
+        a, b = template.check.pair
+        seen = f"{a} {template.check.expect.value} {b}" if template.check.expect else f"{b} moves with {a}"
+        print(f"Op.{template.number} {template.name:9s} {template.algorithm}  {template.change:40s} "
+              f"check: {seen} ({template.check.goal})")
+    return EXIT_SUCCESS
+
+
+def _validate(args: argparse.Namespace) -> int:
+    from executive.loader import load_op_templates, load_task
+    templates = load_op_templates()
+    for path in args.tasks:
+        task = load_task(path, templates)
+        print(f"{path}: ok ({task.name}: {len(task.steps)} steps in scene {task.scene})")
+    return EXIT_SUCCESS
+
+
+def _inspect(args: argparse.Namespace) -> int:
+    from executive.inspect import render
+    print(render(args.log, args.tick))
+    return EXIT_SUCCESS
+
+
+def _run(args: argparse.Namespace) -> int:
+    from executive.loader import load_task
+    from executive.runner import RunOptions, run_task
+    task = load_task(args.task)
+    out = args.out or Path("runs") / f"{task.name}-seed{args.seed}"
+    with _quiet_native_output():
+        result = run_task(task, RunOptions(seed=args.seed, out_dir=out, gui=args.gui,
+                                           recovery=not args.no_recovery))
+    attempts = {record["step"]: record["attempt"] for record in result.attempts}
+    print(f"{task.name}: tree {result.status} after {result.ticks} ticks, "
+          f"{result.time_s:.1f} s simulated ({result.reason})")
+    print(f"  attempts per step: {attempts}")
+    print(f"  ground truth (evaluation only): {result.ground_truth}")
+    print(f"  log: {result.log_path}")
+    if result.frames_dir is not None:
+        print(f"  frames of every check: {result.frames_dir}/")
+    print(f"  see it: executive inspect {result.log_path}")
+    return EXIT_SUCCESS if result.status == "success" else EXIT_FAILURE
+
+
+_COMMANDS = {"ops": _ops, "validate": _validate, "inspect": _inspect, "run": _run}
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

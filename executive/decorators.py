@@ -1,0 +1,102 @@
+"""The paper's Alg. 1 and Alg. 2 as py_trees decorators: bounded policy loops.
+
+py_trees' own Retry cannot change parameters between attempts and its Timeout reads the wall
+clock, so these are written here, timed in simulated seconds.
+
+Lifecycle: ``initialise`` (the loop starts) sets Θ ← Θ0, ε ← ε0, attempt ← 1 on the step's
+blackboard. Each tick the child runs (recovery, skill, check); ``update`` then looks at it:
+
+* RUNNING: RUNNING.
+* SUCCESS: the check saw the goal; the attempt is recorded and the loop SUCCEEDS.
+* FAILURE: the attempt is recorded with the S and δ the check wrote (none if the skill itself
+  failed). Out of attempts or of time: the loop FAILS. Otherwise Θ (and ε) are updated —
+  Alg. 1: Θ ← Θ − η·δ; Alg. 2: Θ ← Θ ± ε − η·δ by the state seen, ε ← max(ε_min, η_ε·ε) — the
+  child is reset, and the loop stays RUNNING for the next attempt.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import py_trees
+from py_trees.common import Status
+
+from executive.behaviours import step_blackboard
+from executive.context import RunContext
+from executive.policy import alg1_update, alg2_update
+from executive.specs import StepSpec
+
+
+class PolicyLoop(py_trees.decorators.Decorator):
+    """Alg. 1 (``algorithm='alg1'``) or Alg. 2 (``'alg2'``) around a step's attempt."""
+
+    def __init__(self, name: str, child: py_trees.behaviour.Behaviour, step: StepSpec,
+                 context: RunContext, algorithm: str) -> None:
+        super().__init__(name=name, child=child)
+        if algorithm not in ("alg1", "alg2"):
+            raise ValueError(f"unknown algorithm {algorithm!r}; valid: alg1, alg2")
+        self.step, self.context, self.algorithm = step, context, algorithm
+        self.blackboard = step_blackboard(
+            self, step, writes=("theta", "epsilon", "attempt", "relation", "delta_m", "delta_norm_m"))
+        self.attempts: list[dict] = []
+        self._started_s = 0.0
+
+    @property
+    def max_attempts(self) -> int:
+        return int(self.step.params["max_attempts"]) if self.context.recovery else 1
+
+    def initialise(self) -> None:
+        params = self.step.params
+        self.blackboard.theta = np.atleast_1d(np.asarray(params["theta0"], float))
+        self.blackboard.epsilon = float(params.get("epsilon0", 0.0))
+        self.blackboard.attempt = 1
+        self._clear_observation()
+        self.attempts = []
+        self._started_s = self.context.now_s()
+
+    def update(self) -> Status:
+        status = self.decorated.status
+        if status is Status.RUNNING:
+            return Status.RUNNING
+        bb = self.blackboard
+        record = {"event": "attempt", "step": self.step.id, "attempt": bb.attempt,
+                  "theta": bb.theta.tolist(), "epsilon": bb.epsilon,
+                  "relation": None if bb.relation is None else bb.relation.value,
+                  "delta_m": None if bb.delta_m is None else np.asarray(bb.delta_m).tolist(),
+                  "time_s": self.context.now_s()}
+        if status is Status.SUCCESS:
+            return self._end(record, "goal reached", Status.SUCCESS)
+        if bb.attempt >= self.max_attempts:
+            return self._end(record, f"no attempts left ({self.max_attempts})", Status.FAILURE)
+        if self.context.now_s() - self._started_s >= self.step.params["timeout_s"]:
+            return self._end(record, f"timed out after {self.step.params['timeout_s']} s", Status.FAILURE)
+        theta, epsilon = self._update(bb.theta, bb.epsilon)
+        record.update(outcome="retry", theta_next=theta.tolist(), epsilon_next=epsilon)
+        self._log(record)
+        bb.theta, bb.epsilon, bb.attempt = theta, epsilon, bb.attempt + 1
+        self._clear_observation()
+        self.decorated.stop(Status.INVALID)
+        self.feedback_message = f"attempt {bb.attempt}: Θ = {np.round(theta, 4).tolist()}"
+        return Status.RUNNING
+
+    def _update(self, theta: np.ndarray, epsilon: float) -> tuple[np.ndarray, float]:
+        params, bb = self.step.params, self.blackboard
+        delta = None if bb.delta_m is None else np.asarray(bb.delta_m, float)
+        if self.algorithm == "alg1":
+            return alg1_update(theta, delta, params["eta"]), epsilon
+        return alg2_update(theta, epsilon, bb.relation, delta, params["eta"], params["epsilon_min"],
+                           params["eta_epsilon"])
+
+    def _end(self, record: dict, outcome: str, status: Status) -> Status:
+        record.update(outcome=outcome)
+        self._log(record)
+        self.feedback_message = f"{outcome} after {self.blackboard.attempt} attempt(s)"
+        return status
+
+    def _log(self, record: dict) -> None:
+        self.attempts.append(record)
+        self.context.events.append(record)
+
+    def _clear_observation(self) -> None:
+        self.blackboard.relation = None
+        self.blackboard.delta_m = None
+        self.blackboard.delta_norm_m = None

@@ -1,0 +1,101 @@
+"""The executive's camera: one frame per check, each region's view, and perception's verdict.
+
+Regions come from the simulator's renderer ("oracle": each object rendered alone), until the
+tracker (perception/tracker.py) provides them; they are labelled so in the logs. The relation
+and δ always come from perception on the camera frame, never from the simulator's state.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from executive.specs import DeltaSpec
+from perception.hierarchy import HierarchyResult, ObjectView, Relation, estimate_hierarchy
+from perception.misalignment import Plane, misalignment_m, region_centroid_px, pixel_to_plane_world
+from perception.overlay import check_picture, write_png
+from sims.camera import Frame
+
+_AXES = {"x": 0, "y": 1}
+
+
+@dataclass(frozen=True)
+class Observation:
+    """One check's outcome. delta_m: the components the step uses [m]; delta_norm_m: their
+    norm (None when the step uses none); frame_path: the picture of the check, if saved."""
+
+    relation: Relation
+    result: HierarchyResult | None
+    delta_m: np.ndarray
+    delta_norm_m: float | None
+    frame_path: str | None
+
+
+class Eye:
+    """Renders the station's head camera and asks perception about pairs of regions."""
+
+    def __init__(self, station, regions: dict[str, tuple[str, tuple[int, ...] | None]],
+                 frames_dir: Path | None) -> None:
+        self.station = station
+        self.regions = regions
+        self.frames_dir = frames_dir
+        self.mode = "oracle"
+        self.frames_taken = 0
+        self.pinhole = station.spec.camera.pinhole()
+
+    def view(self, region: str) -> ObjectView:
+        obj, links = self.regions[region]
+        return self.station.template(obj, links)
+
+    def frame(self) -> Frame:
+        self.frames_taken += 1
+        return self.station.render()
+
+    def check_pair(self, region_a: str, region_b: str, delta: DeltaSpec, label: str) -> Observation:
+        """Relation of A to B in a fresh frame, δ on the contact plane, and a saved picture."""
+        frame = self.frame()
+        view_a, view_b = self.view(region_a), self.view(region_b)
+        if not view_a.mask.any() or not view_b.mask.any():
+            hidden = region_a if not view_a.mask.any() else region_b
+            return Observation(Relation.INDEPENDENT, None, np.zeros(len(delta.components)), None,
+                               self._save(frame, None, None, None, f"{label}: {hidden} not in view"))
+        result = estimate_hierarchy(frame.rgb, view_a, view_b)
+        delta_m, delta_norm = self._delta(view_a, view_b, delta)
+        # OpenCV's fonts have no Greek: |d| is |δ|.
+        title = f"{label}  |d| {'-' if delta_norm is None else f'{delta_norm * 1e3:.0f} mm'}"
+        return Observation(result.relation, result, delta_m, delta_norm,
+                           self._save(frame, view_a, view_b, result, title))
+
+    def centroids_on_plane(self, region_a: str, region_b: str, plane_z_m: float) -> np.ndarray:
+        """Both regions' centroids on the plane z = plane_z_m, as a 2x3 array [m, world]."""
+        plane = Plane(np.array([0.0, 0.0, plane_z_m]), np.array([0.0, 0.0, 1.0]))
+        points = []
+        for region in (region_a, region_b):
+            mask = self.view(region).mask
+            if not mask.any():
+                return np.full((2, 3), np.nan)
+            points.append(pixel_to_plane_world(self.pinhole, region_centroid_px(mask), plane))
+        self.frames_taken += 1
+        return np.array(points)
+
+    def _delta(self, view_a: ObjectView, view_b: ObjectView, delta: DeltaSpec) -> tuple[np.ndarray, float | None]:
+        if not delta.components:
+            return np.zeros(0), None
+        plane = Plane(np.array([0.0, 0.0, delta.plane_z_m]), np.array([0.0, 0.0, 1.0]))
+        goal = np.array([*delta.goal_offset_m, 0.0])
+        full = misalignment_m(self.pinhole, plane, view_a.mask, view_b.mask, goal)
+        chosen = np.array([full[_AXES[axis]] for axis in delta.components])
+        return chosen, float(np.linalg.norm(chosen))
+
+    def _save(self, frame: Frame, view_a, view_b, result, title: str) -> str | None:
+        if self.frames_dir is None:
+            return None
+        self.frames_dir.mkdir(parents=True, exist_ok=True)
+        path = self.frames_dir / f"check_{self.frames_taken:04d}.png"
+        if result is None:
+            write_png(path, frame.rgb)
+        else:
+            write_png(path, check_picture(frame.rgb, view_a, view_b, result, title=title, scale=2))
+        return str(path)

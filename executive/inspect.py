@@ -1,0 +1,134 @@
+"""Read a tree status log: the tree at a tick as py_trees draws it, and every attempt.
+
+The tree is rebuilt from the log's header with stand-in py_trees nodes of the same kinds and
+names, given the statuses of that tick, so py_trees.display draws it exactly as it drew the live
+tree.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import py_trees
+from py_trees.common import Status
+
+from executive.log import LOG_FORMAT, read_log
+
+_COMPOSITES = {"Sequence"}
+_DECORATORS = {"PolicyLoop"}
+
+
+class _Leaf(py_trees.behaviour.Behaviour):
+    """A logged leaf: it only shows the status it is given."""
+
+    def update(self) -> Status:
+        return self.status
+
+
+class LogError(Exception):
+    """The file is not a tree status log; says why."""
+
+
+def load(path: Path) -> tuple[dict, list[dict], dict | None, str | None]:
+    """header, tick lines, outcome line (None for a run that was cut off), warning."""
+    path = Path(path)
+    if not path.exists():
+        raise LogError(f"{path}:1:1: no such file")
+    try:
+        records, warning = read_log(path)
+    except (ValueError, UnicodeDecodeError) as error:
+        raise LogError(str(error)) from None
+    if not records or records[0].get("type") != "header" or records[0].get("format") != LOG_FORMAT:
+        raise LogError(f"{path}:1:1: not a tree status log (its first line must be a {LOG_FORMAT} header)")
+    ticks = [r for r in records if r.get("type") == "tick"]
+    outcome = next((r for r in records if r.get("type") == "outcome"), None)
+    return records[0], ticks, outcome, warning
+
+
+def statuses_at(ticks: list[dict], tick: int) -> tuple[dict[str, tuple[str, str]], set[str]]:
+    """Each node's last status and message up to ``tick``, and the nodes visited at it."""
+    latest: dict[str, tuple[str, str]] = {}
+    visited: set[str] = set()
+    for line in ticks:
+        if line["tick"] > tick:
+            break
+        visited = set()
+        for node_id, status, message in line["nodes"]:
+            latest[node_id] = (status, message)
+            visited.add(node_id)
+    return latest, visited
+
+
+def stand_in_tree(nodes: list[dict], statuses: dict[str, tuple[str, str]]) -> py_trees.behaviour.Behaviour:
+    """py_trees nodes with the logged names, kinds and statuses (leaves, sequences, decorators)."""
+    children: dict[str | None, list[dict]] = {}
+    for node in nodes:
+        children.setdefault(node["parent"], []).append(node)
+
+    def build(node: dict) -> py_trees.behaviour.Behaviour:
+        kids = [build(child) for child in children.get(node["id"], [])]
+        if node["type"] in _COMPOSITES:
+            made = py_trees.composites.Sequence(node["name"], memory=True, children=kids)
+        elif node["type"] in _DECORATORS:
+            made = py_trees.decorators.PassThrough(name=node["name"], child=kids[0])
+        else:
+            made = _Leaf(node["name"])
+        status, message = statuses.get(node["id"], ("INVALID", ""))
+        made.status = Status(status)
+        made.feedback_message = message
+        return made
+
+    (root,) = children[None]
+    return build(root)
+
+
+def attempts_table(ticks: list[dict]) -> list[str]:
+    checks, rows = {}, []
+    for line in ticks:
+        for event in line["events"]:
+            if event["event"] == "check":
+                checks[(event["step"], event["attempt"])] = event
+            elif event["event"] == "attempt":
+                check = checks.get((event["step"], event["attempt"]), {})
+                truth = (check.get("ground_truth") or {}).get("relation", "-")
+                delta = check.get("delta_m")
+                rows.append(
+                    f"{event['step']:14s} {event['attempt']:>3d}  Θ={_fmt(event['theta']):18s} "
+                    f"ε={_fmt(event['epsilon']):6s} S={(event['relation'] or '-'):13s} "
+                    f"δ={_fmt(delta) if delta else '-':16s} truth={str(truth):13s} "
+                    f"{event['outcome']}" + (f" → Θ={_fmt(event['theta_next'])}" if 'theta_next' in event else "")
+                    + (f"  frame {check['frame']}" if check.get("frame") else ""))
+    return rows
+
+
+def _fmt(value) -> str:
+    if isinstance(value, list):
+        return "[" + ", ".join(f"{v:.4g}" for v in value) + "]"
+    if isinstance(value, float):
+        return f"{value:.4g}"
+    return str(value)
+
+
+def render(path: Path, tick: int | None = None) -> str:
+    header, ticks, outcome, warning = load(path)
+    last = ticks[-1]["tick"] if ticks else 0
+    tick = last if tick is None else tick
+    if ticks and not 1 <= tick <= last:
+        raise LogError(f"{path}: tick {tick} is not in the log (ticks 1 to {last})")
+    lines = [f"task {header['task']} ({header['task_file']}), scene {header['scene']}, seed {header['seed']}, "
+             f"recovery {'on' if header['recovery'] else 'off'}, regions: {header['regions']}"]
+    if warning:
+        lines.append(f"warning: {warning}")
+    statuses, visited = statuses_at(ticks, tick)
+    time_s = next((t["time_s"] for t in ticks if t["tick"] == tick), 0.0)
+    lines.append(f"\ntree at tick {tick} of {last} ({time_s:.2f} s simulated):")
+    root = stand_in_tree(header["tree"], statuses)
+    lines.append(py_trees.display.unicode_tree(root, show_status=True))
+    lines.append("attempts (S and δ from the camera; truth: the segmentation's relation, ground truth):")
+    lines.extend(attempts_table(ticks) or ["  none yet"])
+    if outcome is None:
+        lines.append("\noutcome: none (the run was cut off)")
+    else:
+        lines.append(f"\noutcome: {outcome['status']} ({outcome['reason']}) after {outcome['ticks']} ticks; "
+                     f"ground truth: {outcome['ground_truth']}")
+    return "\n".join(lines)

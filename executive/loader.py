@@ -1,0 +1,293 @@
+"""YAML → specs: operation templates (trees/ops/*.yaml) and tasks (trees/tasks/*.yaml).
+
+No Python in YAML and no eval: files hold names, numbers and lists only. Everything wrong
+raises TaskFileError at the offending line and column, naming the valid choices.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from executive.errors import TaskFileError, choices_hint
+from executive.registry import ALGORITHM_PARAMS, NODE_TYPES
+from executive.specs import (OP_FORMAT, TASK_FORMAT, CheckSpec, DeltaSpec, OpTemplate, ParamSpec,
+                             Source, StepSpec, TaskSpec, TreeNodeSpec)
+from executive.yaml_source import Located, load_located
+from perception.hierarchy import Relation
+from sims.scenes import SCENES
+
+OPS_DIRECTORY = Path(__file__).resolve().parent.parent / "trees" / "ops"
+PERCEPTION_MODES = ("oracle",)
+CHECK_KINDS = ("hierarchy", "accompany")
+GOALS = ("aligned", "apart")
+DELTA_COMPONENTS = ("x", "y")
+MAX_INCLUDE_DEPTH = 16
+
+
+def _source(node: Located) -> Source:
+    return Source(node.path, node.line, node.column)
+
+
+def _mapping(node: Located, what: str, required: tuple[str, ...], optional: tuple[str, ...] = ()
+             ) -> dict[str, Located]:
+    if not isinstance(node.value, dict):
+        raise node.error(f"{what} must be a mapping, got {_kind(node.value)}")
+    allowed = required + optional
+    for key in node.value:
+        if key not in allowed:
+            raise node.key_error(key, f"unknown key {key!r} in {what}{choices_hint(key, allowed)}")
+    for key in required:
+        if key not in node.value:
+            raise node.error(f"{what} is missing {key!r} (needs: {', '.join(required)})")
+    return node.value
+
+
+def _kind(value: Any) -> str:
+    return {dict: "a mapping", list: "a list", str: "a string", bool: "true/false",
+            int: "a whole number", float: "a number", type(None): "nothing"}.get(type(value), type(value).__name__)
+
+
+def _string(node: Located, what: str) -> str:
+    if not isinstance(node.value, str) or not node.value.strip():
+        raise node.error(f"{what} must be a non-empty string, got {_kind(node.value)}")
+    return node.value
+
+
+def _choice(node: Located, what: str, choices) -> str:
+    value = _string(node, what)
+    if value not in choices:
+        raise node.error(f"unknown {what} {value!r}{choices_hint(value, choices)}")
+    return value
+
+
+def _number(node: Located, what: str, minimum: float | None = None, maximum: float | None = None,
+            integer: bool = False) -> float | int:
+    value = node.value
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or (integer and not isinstance(value, int)):
+        raise node.error(f"{what} must be {'a whole number' if integer else 'a number'}, got {_kind(value)}")
+    if minimum is not None and value < minimum or maximum is not None and value > maximum:
+        low = "-inf" if minimum is None else minimum
+        high = "inf" if maximum is None else maximum
+        raise node.error(f"{what} = {value} is out of range [{low}, {high}]")
+    return value
+
+
+def _format(root: dict[str, Located], node: Located, expected: str) -> None:
+    if root["format"].value != expected:
+        raise root["format"].error(f"format must be {expected!r}, got {root['format'].value!r}")
+
+
+# --- operation templates -------------------------------------------------------------------
+
+def load_op_template(path: str | Path) -> OpTemplate:
+    node = load_located(path)
+    root = _mapping(node, "an operation template",
+                    ("format", "op", "name", "summary", "change", "roles", "check", "algorithm",
+                     "parameters", "tree"))
+    _format(root, node, OP_FORMAT)
+    number = _number(root["op"], "op", 1, 8, integer=True)
+    algorithm = _choice(root["algorithm"], "algorithm", tuple(ALGORITHM_PARAMS))
+    wanted = "alg2" if number in (7, 8) else "alg1"
+    if algorithm != wanted:
+        raise root["algorithm"].error(f"Op.{number} uses {wanted} (Alg. 1 for Op.1-6, Alg. 2 for Op.7-8)")
+    roles_node = root["roles"]
+    if not isinstance(roles_node.value, list) or not roles_node.value:
+        raise roles_node.error("roles must be a non-empty list of names")
+    roles = tuple(_string(role, "a role") for role in roles_node.value)
+    check = _check(root["check"], roles)
+    params = {name: _param_spec(name, value) for name, value in
+              _mapping(root["parameters"], "parameters", (), tuple(ALGORITHM_PARAMS[algorithm])).items()}
+    for name in ALGORITHM_PARAMS[algorithm]:
+        if name not in params:
+            raise root["parameters"].error(f"{algorithm} needs parameter {name!r}")
+    return OpTemplate(number=number, name=_string(root["name"], "name"),
+                      summary=_string(root["summary"], "summary"), change=_string(root["change"], "change"),
+                      roles=roles, algorithm=algorithm, check=check, params=params,
+                      tree=_tree(root["tree"]), source=_source(node))
+
+
+def _check(node: Located, roles: tuple[str, ...]) -> CheckSpec:
+    fields = _mapping(node, "check", ("kind", "pair", "goal"), ("expect",))
+    kind = _choice(fields["kind"], "check kind", CHECK_KINDS)
+    pair_node = fields["pair"]
+    if not isinstance(pair_node.value, list) or len(pair_node.value) != 2:
+        raise pair_node.error("pair must be a list of two roles, e.g. [A, B]")
+    pair = tuple(_choice(role, "role", roles) for role in pair_node.value)
+    expect = None
+    if kind == "hierarchy":
+        if "expect" not in fields:
+            raise node.error("a hierarchy check needs 'expect'")
+        expect = Relation(_choice(fields["expect"], "relation", [r.value for r in Relation]))
+    return CheckSpec(kind=kind, pair=pair, expect=expect, goal=_choice(fields["goal"], "goal", GOALS),
+                     source=_source(node))
+
+
+def _param_spec(name: str, node: Located) -> ParamSpec:
+    fields = _mapping(node, f"parameter {name!r}", ("default", "description"),
+                      ("min", "max", "integer", "vector"))
+    integer = bool(fields["integer"].value) if "integer" in fields else False
+    vector = bool(fields["vector"].value) if "vector" in fields else False
+    minimum = _number(fields["min"], f"{name}.min") if "min" in fields else None
+    maximum = _number(fields["max"], f"{name}.max") if "max" in fields else None
+    spec = ParamSpec(name, None, minimum, maximum, integer, vector, _string(fields["description"], "description"))
+    default = _param_value(spec, fields["default"])
+    return ParamSpec(name, default, minimum, maximum, integer, vector, spec.description)
+
+
+def _param_value(spec: ParamSpec, node: Located) -> Any:
+    if spec.vector and isinstance(node.value, list):
+        if not node.value:
+            raise node.error(f"{spec.name} must not be an empty list")
+        return tuple(_number(item, spec.name, spec.minimum, spec.maximum) for item in node.value)
+    return _number(node, spec.name, spec.minimum, spec.maximum, spec.integer)
+
+
+def _tree(node: Located) -> TreeNodeSpec:
+    if not isinstance(node.value, dict) or len(node.value) != 1:
+        raise node.error(f"a tree node is a mapping with one node type{choices_hint('', NODE_TYPES)}")
+    (kind, body), = node.value.items()
+    if kind not in NODE_TYPES:
+        raise node.key_error(kind, f"unknown node type {kind!r}{choices_hint(kind, NODE_TYPES)}")
+    node_type = NODE_TYPES[kind]
+    if node_type.children == "many":
+        if not isinstance(body.value, list) or not body.value:
+            raise body.error(f"{kind} takes a non-empty list of child nodes")
+        return TreeNodeSpec(kind, {}, tuple(_tree(child) for child in body.value), _source(node))
+    fields = body.value if isinstance(body.value, dict) else None
+    if fields is None and body.value is not None:
+        raise body.error(f"{kind} takes a mapping, got {_kind(body.value)}")
+    fields = fields or {}
+    allowed = node_type.ports + (("child",) if node_type.children == "one" else ())
+    for key in fields:
+        if key not in allowed:
+            raise body.key_error(key, f"{kind} has no port {key!r}{choices_hint(key, allowed)}")
+    children: tuple[TreeNodeSpec, ...] = ()
+    if node_type.children == "one":
+        if "child" not in fields:
+            raise body.error(f"{kind} needs a 'child' node")
+        children = (_tree(fields["child"]),)
+    args = {key: value.value for key, value in fields.items() if key != "child"}
+    return TreeNodeSpec(kind, args, children, _source(node))
+
+
+def load_op_templates(directory: Path = OPS_DIRECTORY) -> dict[str, OpTemplate]:
+    """Every template in the directory, by name; the eight operations must all be there once."""
+    templates: dict[str, OpTemplate] = {}
+    for path in sorted(directory.glob("*.yaml")):
+        template = load_op_template(path)
+        if template.name in templates:
+            raise TaskFileError(str(path), 1, 1, f"operation name {template.name!r} is taken by "
+                                                 f"{templates[template.name].source.path}")
+        templates[template.name] = template
+    return templates
+
+
+# --- tasks ---------------------------------------------------------------------------------
+
+def load_task(path: str | Path, templates: dict[str, OpTemplate] | None = None) -> TaskSpec:
+    templates = templates if templates is not None else load_op_templates()
+    return _load_task(Path(path), templates, stack=())
+
+
+def _load_task(path: Path, templates: dict[str, OpTemplate], stack: tuple[Path, ...]) -> TaskSpec:
+    node = load_located(path)
+    root = _mapping(node, "a task", ("format", "task", "scene", "success", "steps"),
+                    ("perception", "max_ticks"))
+    _format(root, node, TASK_FORMAT)
+    scene_name = _choice(root["scene"], "scene", SCENES)
+    scene = SCENES[scene_name]
+    perception = _choice(root["perception"], "perception", PERCEPTION_MODES) if "perception" in root \
+        else PERCEPTION_MODES[0]
+    max_ticks = _number(root["max_ticks"], "max_ticks", 1, 10_000_000, integer=True) \
+        if "max_ticks" in root else 60_000
+    steps_node = root["steps"]
+    if not isinstance(steps_node.value, list) or not steps_node.value:
+        raise steps_node.error("steps must be a non-empty list")
+    steps: list[StepSpec] = []
+    includes: list[str] = []
+    for item in steps_node.value:
+        if isinstance(item.value, dict) and "include" in item.value:
+            included = _include(item, path, scene_name, templates, stack + (path.resolve(),))
+            steps.extend(included.steps)
+            includes.append(included.source.path)
+        else:
+            steps.append(_step(item, templates, scene))
+    seen: dict[str, StepSpec] = {}
+    for step in steps:
+        if step.id in seen:
+            raise TaskFileError(step.source.path, step.source.line, step.source.column,
+                                f"step id {step.id!r} is already used at {seen[step.id].source}")
+        seen[step.id] = step
+    return TaskSpec(name=_string(root["task"], "task"), scene=scene_name, perception=perception,
+                    success_truth=_choice(root["success"], "success (ground truth)", scene.truths),
+                    max_ticks=int(max_ticks), steps=tuple(steps), source=_source(node),
+                    includes=tuple(includes))
+
+
+def _include(item: Located, path: Path, scene_name: str, templates, stack: tuple[Path, ...]) -> TaskSpec:
+    fields = _mapping(item, "an include", ("include",))
+    target = (path.parent / _string(fields["include"], "include")).resolve()
+    if target in stack:
+        chain = " -> ".join(p.name for p in stack + (target,))
+        raise fields["include"].error(f"include cycle: {chain}")
+    if len(stack) >= MAX_INCLUDE_DEPTH:
+        raise fields["include"].error(f"includes nest deeper than {MAX_INCLUDE_DEPTH}")
+    if not target.exists():
+        raise fields["include"].error(f"no such file: {target}")
+    included = _load_task(target, templates, stack)
+    if included.scene != scene_name:
+        raise fields["include"].error(f"{target.name} is for scene {included.scene!r}, this task for {scene_name!r}")
+    return included
+
+
+def _step(node: Located, templates: dict[str, OpTemplate], scene) -> StepSpec:
+    fields = _mapping(node, "a step", ("op", "bind", "skill"), ("id", "recovery", "params", "delta"))
+    template = templates[_choice(fields["op"], "operation", templates)]
+    bind_node = fields["bind"]
+    bindings = {role: _choice(value, f"region for role {role}", scene.regions)
+                for role, value in _mapping(bind_node, "bind", template.roles).items()}
+    skill = _choice(fields["skill"], "skill", scene.skill_names)
+    recovery = _choice(fields["recovery"], "recovery skill", scene.skill_names) if "recovery" in fields else None
+    delta = _delta(fields["delta"]) if "delta" in fields else DeltaSpec()
+    params = {name: spec.default for name, spec in template.params.items()}
+    if "params" in fields:
+        for name, value in _mapping(fields["params"], "params", (), tuple(template.params)).items():
+            params[name] = _param_value(template.params[name], value)
+    _check_theta(params["theta0"], delta, template.algorithm, fields.get("params", node))
+    for lower, upper in (("epsilon_min", "epsilon0"),):
+        if lower in params and params[lower] > params[upper]:
+            raise fields.get("params", node).error(f"{lower} = {params[lower]} exceeds {upper} = {params[upper]}")
+    step_id = _string(fields["id"], "id") if "id" in fields else template.name
+    return StepSpec(id=step_id, template=template, bindings=bindings, skill=skill, recovery=recovery,
+                    params=params, delta=delta, source=_source(node))
+
+
+def _delta(node: Located) -> DeltaSpec:
+    fields = _mapping(node, "delta", (), ("plane_z_m", "components", "goal_offset_m"))
+    components: tuple[str, ...] = ()
+    if "components" in fields:
+        if not isinstance(fields["components"].value, list):
+            raise fields["components"].error("components must be a list, e.g. [x] or [x, y]")
+        components = tuple(_choice(item, "delta component", DELTA_COMPONENTS)
+                           for item in fields["components"].value)
+        if len(set(components)) != len(components):
+            raise fields["components"].error("components must not repeat")
+    goal = (0.0, 0.0)
+    if "goal_offset_m" in fields:
+        items = fields["goal_offset_m"].value
+        if not isinstance(items, list) or len(items) != 2:
+            raise fields["goal_offset_m"].error("goal_offset_m must be a list of two numbers [x, y]")
+        goal = tuple(float(_number(item, "goal_offset_m")) for item in items)
+    plane = float(_number(fields["plane_z_m"], "plane_z_m", -1.0, 2.0)) if "plane_z_m" in fields else 0.0
+    return DeltaSpec(plane_z_m=plane, components=components, goal_offset_m=goal)
+
+
+def _check_theta(theta0: Any, delta: DeltaSpec, algorithm: str, node: Located) -> None:
+    """Alg. 1: one Θ entry per δ component (or one, δ unused); Alg. 2: one more, first, for ε."""
+    size = len(theta0) if isinstance(theta0, tuple) else 1
+    extra = 1 if algorithm == "alg2" else 0
+    wanted = max(len(delta.components), 1 - extra) + extra
+    if size != wanted:
+        raise node.error(f"theta0 has {size} value(s); with delta.components {list(delta.components)} "
+                         f"{algorithm} needs {wanted}")

@@ -1,0 +1,52 @@
+"""The paper's policy updates and goal tests, as free functions.
+
+Θ is the skill's policy parameter, a vector with one entry per δ component used (or one entry
+when δ is not used); δ [m] is the misalignment parallel to the contact surface, δ = (x_B − x_A) − g.
+A skill reads Θ as "aim short of B's nominal place by Θ", so Θ ← Θ − η·δ moves the aim onto B.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from perception.hierarchy import Relation
+
+
+def goal_met(goal: str, relation: Relation, expected: Relation | None, delta_norm_m: float | None,
+             delta0_m: float) -> bool:
+    """Alg. 1/2's exit test.
+
+    aligned: S is the expected relation and |δ| < δ0 (δ unmeasured counts as aligned).
+    apart:   S is independent and |δ| > δ0 (the separating operations, Op.2 and Op.6).
+    """
+    if goal == "aligned":
+        return relation is expected and (delta_norm_m is None or delta_norm_m < delta0_m)
+    if goal == "apart":
+        return relation is Relation.INDEPENDENT and (delta_norm_m is None or delta_norm_m > delta0_m)
+    raise ValueError(f"unknown goal {goal!r}; valid: aligned, apart")
+
+
+def alg1_update(theta: np.ndarray, delta_m: np.ndarray | None, eta: float) -> np.ndarray:
+    """Alg. 1, line 12: Θ ← Θ − η·δ. Without a measured δ, Θ stays (the motion is repeated)."""
+    if delta_m is None or delta_m.size == 0:
+        return theta.copy()
+    return theta - eta * delta_m
+
+
+def alg2_update(theta: np.ndarray, epsilon: float, relation: Relation | None,
+                delta_m: np.ndarray | None, eta: float, epsilon_min: float,
+                eta_epsilon: float) -> tuple[np.ndarray, float]:
+    """Alg. 2, lines 7-10: one-way down (A under B) → Θ ← Θ + ε − η·δ; one-way up (A over B) →
+    Θ ← Θ − ε − η·δ; then ε ← max(ε_min, η_ε·ε).
+
+    Θ's first entry is the policy normal to the contact surface, which ε moves; the entries
+    after it, one per δ component, are the aim parallel to it, which η·δ moves.
+    """
+    updated = theta.copy()
+    if relation is Relation.ONE_WAY_DOWN:
+        updated[0] += epsilon
+    elif relation is Relation.ONE_WAY_UP:
+        updated[0] -= epsilon
+    if delta_m is not None and delta_m.size:
+        updated[1:] -= eta * delta_m
+    return updated, max(epsilon_min, eta_epsilon * epsilon)

@@ -1,0 +1,163 @@
+"""Run a task: build its scene from the seed, build the tree, tick until it ends, log every tick.
+
+One tick is one control period: the tree ticks (a running skill commands that period), then the
+world advances by it. The run ends when the tree succeeds or fails, at the tick limit, when the
+scene goes bad (an object off the table, NaN), or on Ctrl-C; the simulator is closed in every
+case, and the log's last line says how it ended, with the ground truth labelled as such.
+"""
+
+from __future__ import annotations
+
+import importlib.metadata
+import platform
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import py_trees
+from py_trees.common import Status
+
+from executive.builder import build_tree, preorder, structure
+from executive.context import RunContext
+from executive.eye import Eye
+from executive.log import LOG_FORMAT, TreeLog
+from executive.specs import TaskSpec
+from sims.scenes import SCENES
+
+FAULT_CHECK_EVERY_TICKS = 60
+
+
+@dataclass(frozen=True)
+class RunOptions:
+    """seed: picks the scene's parameters; out_dir: where the log and frames go; gui: open the
+    PyBullet window; recovery: False gives one attempt per operation (the open-loop baseline);
+    save_frames: write a picture of every check; log_ticks: write a line per tick (the outcome
+    line is always written)."""
+
+    seed: int = 0
+    out_dir: Path = Path("runs/run")
+    gui: bool = False
+    recovery: bool = True
+    save_frames: bool = True
+    log_ticks: bool = True
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """status: success, failure, tick_limit, fault or interrupted. success_ground_truth: the
+    task's own ground-truth predicate at the end. checks: every check (with the true relation,
+    labelled ground truth); attempts: every policy-loop attempt."""
+
+    status: str
+    ticks: int
+    time_s: float
+    ground_truth: dict[str, bool]
+    success_ground_truth: bool
+    log_path: Path
+    frames_dir: Path | None
+    checks: list[dict] = field(default_factory=list)
+    attempts: list[dict] = field(default_factory=list)
+    reason: str = ""
+
+
+def versions() -> dict[str, str]:
+    found = {"python": platform.python_version()}
+    for package in ("contact-executive", "py_trees", "pybullet", "pin", "numpy", "opencv-python-headless"):
+        try:
+            found[package] = importlib.metadata.version(package)
+        except importlib.metadata.PackageNotFoundError:
+            found[package] = "not installed"
+    return found
+
+
+def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
+    entry = SCENES[task.scene]
+    scene = entry.build(entry.sample_params(np.random.default_rng(options.seed)), gui=options.gui)
+    out_dir = Path(options.out_dir)
+    frames_dir = out_dir / "frames" if options.save_frames else None
+    log = TreeLog(out_dir / "tree.jsonl")
+    checks, attempts = [], []
+    status, reason, tick = "interrupted", "", 0
+    try:
+        context = RunContext(scene=scene, eye=Eye(scene.station, entry.regions, frames_dir),
+                             recovery=options.recovery)
+        root = build_tree(task, context)
+        nodes, ids = structure(root)
+        log.write({"type": "header", "format": LOG_FORMAT, "task": task.name, "task_file": task.source.path,
+                   "scene": task.scene, "seed": options.seed, "recovery": options.recovery,
+                   "perception": task.perception, "regions": context.eye.mode,
+                   "control_period_s": scene.station.control_period_s, "versions": versions(),
+                   "steps": [{"id": s.id, "op": s.template.number, "name": s.template.name,
+                              "algorithm": s.template.algorithm, "bindings": s.bindings,
+                              "skill": s.skill, "recovery": s.recovery, "params": s.params}
+                             for s in task.steps],
+                   "tree": nodes})
+        tree = py_trees.trees.BehaviourTree(root)
+        snapshot = py_trees.visitors.SnapshotVisitor()
+        tree.visitors.append(snapshot)
+        behaviours = {ids[b.id]: b for b in preorder(root)}
+        status, reason = "tick_limit", f"no outcome after {task.max_ticks} ticks"
+        for tick in range(1, task.max_ticks + 1):
+            context.events.clear()
+            tree.tick()
+            frames = []
+            for event in context.events:
+                if event["event"] == "check":
+                    if event.get("frame"):
+                        frames.append(event["frame"])
+                    if event["relation"] not in ("accompanied", "left_behind"):
+                        truth = scene.station.true_relation(*(entry.regions[r][0] for r in event["pair"]))
+                        event["ground_truth"] = {"relation": None if truth is None else truth.value}
+                    checks.append(event)
+                else:
+                    attempts.append(event)
+            if options.log_ticks:
+                log.write({"type": "tick", "tick": tick, "time_s": scene.station.time_s,
+                           "nodes": [[ids[uid], str(s.value), behaviours[ids[uid]].feedback_message]
+                                     for uid, s in snapshot.visited.items() if uid in ids],
+                           "blackboard": _blackboard(task), "events": context.events, "frames": frames})
+            if root.status in (Status.SUCCESS, Status.FAILURE):
+                status = "success" if root.status is Status.SUCCESS else "failure"
+                reason = _last_message(root)
+                break
+            scene.station.step_control()
+            if tick % FAULT_CHECK_EVERY_TICKS == 0 and (faults := scene.station.faults()):
+                status = "fault"
+                reason = "; ".join(f"{f.object_name} {f.reason}" for f in faults)
+                root.stop(Status.INVALID)
+                break
+    except KeyboardInterrupt:
+        status, reason = "interrupted", "stopped by Ctrl-C"
+    finally:
+        truth = {} if scene.station.client_id < 0 else scene.ground_truth()
+        time_s = scene.station.time_s
+        scene.station.close()
+        success_truth = bool(truth.get(task.success_truth, False))
+        log.write({"type": "outcome", "status": status, "reason": reason, "ticks": tick, "time_s": time_s,
+                   "ground_truth": {**truth, "task_success": success_truth,
+                                    "success_predicate": task.success_truth}})
+        log.close()
+    return RunResult(status=status, ticks=tick, time_s=time_s, ground_truth=truth,
+                     success_ground_truth=success_truth, log_path=log.path, frames_dir=frames_dir,
+                     checks=checks, attempts=attempts, reason=reason)
+
+
+def _blackboard(task: TaskSpec) -> dict:
+    storage = py_trees.blackboard.Blackboard.storage
+    values = {}
+    for step in task.steps:
+        entry = {}
+        for key in ("theta", "epsilon", "attempt", "relation", "delta_m"):
+            name = f"/{step.id}/{key}"
+            if name in storage:
+                entry[key] = storage[name]
+        if entry:
+            values[step.id] = entry
+    return values
+
+
+def _last_message(root: py_trees.behaviour.Behaviour) -> str:
+    for behaviour in reversed(preorder(root)):
+        if behaviour.status is not Status.INVALID and behaviour.feedback_message:
+            return f"{behaviour.name}: {behaviour.feedback_message}"
+    return ""
