@@ -84,7 +84,7 @@ class PolicyLoop(py_trees.decorators.Decorator):
         if self.algorithm == "alg1":
             return alg1_update(theta, delta, params["eta"]), epsilon
         return alg2_update(theta, epsilon, bb.relation, delta, params["eta"], params["epsilon_min"],
-                           params["eta_epsilon"])
+                           params["eta_epsilon"], params["independent_step"])
 
     def _end(self, record: dict, outcome: str, status: Status) -> Status:
         record.update(outcome=outcome)

@@ -35,9 +35,12 @@ def alg1_update(theta: np.ndarray, delta_m: np.ndarray | None, eta: float) -> np
 
 def alg2_update(theta: np.ndarray, epsilon: float, relation: Relation | None,
                 delta_m: np.ndarray | None, eta: float, epsilon_min: float,
-                eta_epsilon: float) -> tuple[np.ndarray, float]:
+                eta_epsilon: float, independent_step: float = 0.0) -> tuple[np.ndarray, float]:
     """Alg. 2, lines 7-10: one-way down (A under B) → Θ ← Θ + ε − η·δ; one-way up (A over B) →
     Θ ← Θ − ε − η·δ; then ε ← max(ε_min, η_ε·ε).
+
+    Alg. 2 says nothing of S = independent — A's edge stubbed against B's and never got onto
+    it. Ours steps Θ ← Θ + independent_step·ε then (0, the default, repeats as the paper would).
 
     Θ's first entry is the policy normal to the contact surface, which ε moves; the entries
     after it, one per δ component, are the aim parallel to it, which η·δ moves.
@@ -47,6 +50,8 @@ def alg2_update(theta: np.ndarray, epsilon: float, relation: Relation | None,
         updated[0] += epsilon
     elif relation is Relation.ONE_WAY_UP:
         updated[0] -= epsilon
+    elif relation is Relation.INDEPENDENT:
+        updated[0] += independent_step * epsilon
     if delta_m is not None and delta_m.size:
         updated[1:] -= eta * delta_m
     return updated, max(epsilon_min, eta_epsilon * epsilon)

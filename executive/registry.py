@@ -34,5 +34,5 @@ NODE_TYPES: dict[str, NodeType] = {node.name: node for node in (
 ALGORITHM_PARAMS: dict[str, tuple[str, ...]] = {
     "alg1": ("theta0", "eta", "delta0_m", "max_attempts", "timeout_s"),
     "alg2": ("theta0", "eta", "delta0_m", "max_attempts", "timeout_s", "epsilon0", "epsilon_min",
-             "eta_epsilon"),
+             "eta_epsilon", "independent_step"),
 }

@@ -262,8 +262,8 @@ def add_box(client: int, half_extents: tuple[float, float, float], mass_kg: floa
 class FolderSpec:
     """A paper folder: a back sheet, and a front sheet joined to it along the closed edge (+y)
     and sprung open by ``gap_m`` at the opening, where the back sheet's lip of ``lip_m`` sticks
-    out beyond the front; the front sheet's edge flares up by ``flare_rad`` over ``flare_m``, as
-    paper does where it was bent open. The body's frame sits at the middle of the back sheet's
+    out beyond the front; the front sheet's edge flares up by ``flare_rad`` over ``flare_m`` and
+    the lip's edge curls down by as much over ``lip_curl_m``, as paper does where it was bent. The body's frame sits at the middle of the back sheet's
     opening edge, +y into the folder, +z out of its front."""
 
     width_m: float = 0.19
@@ -272,6 +272,7 @@ class FolderSpec:
     gap_m: float = 0.005
     flare_m: float = 0.012
     flare_rad: float = 0.5
+    lip_curl_m: float = 0.008
     sheet_thickness_m: float = 0.001
     mass_kg: float = 0.05
     friction: float = 0.3
@@ -285,20 +286,25 @@ def add_folder(client: int, spec: FolderSpec, position: tuple[float, float, floa
     thickness = spec.sheet_thickness_m
     flare_centre = [0, spec.lip_m - math.cos(spec.flare_rad) * spec.flare_m / 2,
                     thickness + spec.gap_m + math.sin(spec.flare_rad) * spec.flare_m / 2]
+    curl = spec.lip_curl_m
+    curl_centre = [0, -math.cos(spec.flare_rad) * curl / 2, -math.sin(spec.flare_rad) * curl / 2]
     halves = [[spec.width_m / 2, spec.length_m / 2, thickness / 2],
               [spec.width_m / 2, inside / 2 / math.cos(opening_angle), thickness / 2],
-              [spec.width_m / 2, spec.flare_m / 2, thickness / 2]]
+              [spec.width_m / 2, spec.flare_m / 2, thickness / 2],
+              [spec.width_m / 2, curl / 2, thickness / 2]]
     positions = [[0, spec.length_m / 2, 0], [0, spec.lip_m + inside / 2, thickness + spec.gap_m / 2],
-                 flare_centre]
-    # The front sheet leans down from the opening to the closed edge; the flare turns up.
+                 flare_centre, curl_centre]
+    # The front sheet leans down from the opening to the closed edge; its flare turns up, the
+    # lip's edge curls down, so an edge that meets either is turned aside rather than stopped.
     orientations = [[0, 0, 0, 1], pybullet.getQuaternionFromEuler([-opening_angle, 0, 0]),
-                    pybullet.getQuaternionFromEuler([-spec.flare_rad, 0, 0])]
+                    pybullet.getQuaternionFromEuler([-spec.flare_rad, 0, 0]),
+                    pybullet.getQuaternionFromEuler([spec.flare_rad, 0, 0])]
     collision = pybullet.createCollisionShapeArray(
-        [pybullet.GEOM_BOX] * 3, halfExtents=halves, collisionFramePositions=positions,
+        [pybullet.GEOM_BOX] * 4, halfExtents=halves, collisionFramePositions=positions,
         collisionFrameOrientations=orientations, physicsClientId=client)
     visual = pybullet.createVisualShapeArray(
-        [pybullet.GEOM_BOX] * 3, halfExtents=halves, visualFramePositions=positions,
-        visualFrameOrientations=orientations, rgbaColors=[spec.rgba] * 3, physicsClientId=client)
+        [pybullet.GEOM_BOX] * 4, halfExtents=halves, visualFramePositions=positions,
+        visualFrameOrientations=orientations, rgbaColors=[spec.rgba] * 4, physicsClientId=client)
     body = pybullet.createMultiBody(spec.mass_kg, collision, visual, position, orientation_xyzw,
                                     physicsClientId=client)
     return _finish(client, body, spec.friction)

@@ -10,4 +10,5 @@ steps:
     id: insert_file
     bind: {A: file, B: folder}
     skill: insert
-    params: {theta0: -6.0, eta: 0.0, epsilon0: 3.0, eta_epsilon: 0.5, epsilon_min: 0.5, max_attempts: 6}
+    params: {theta0: -6.0, eta: 0.0, epsilon0: 3.0, eta_epsilon: 0.5, epsilon_min: 0.5, max_attempts: 6,
+             independent_step: 1.0}   # a stub at the lip's edge: lift the edge

@@ -1,0 +1,137 @@
+"""The policy loops ticked with scripted children, as py_trees' own tests tick theirs: status
+tick by tick, Θ and ε after every attempt, the bound on attempts, the sim-time timeout."""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import py_trees
+import pytest
+from py_trees.common import Status
+
+from executive.behaviours import step_blackboard
+from executive.context import RunContext
+from executive.decorators import PolicyLoop
+from executive.loader import load_op_templates
+from executive.specs import DeltaSpec, StepSpec, Source
+from perception.hierarchy import Relation
+
+
+@dataclass
+class Clock:
+    time_s: float = 0.0
+
+
+@dataclass
+class FakeScene:
+    station: Clock = field(default_factory=Clock)
+
+
+class ScriptedAttempt(py_trees.behaviour.Behaviour):
+    """Each attempt takes one RUNNING tick, then writes the scripted S and δ and ends."""
+
+    def __init__(self, step, script):
+        super().__init__("scripted attempt")
+        self.script = list(script)
+        self.blackboard = step_blackboard(self, step, writes=("relation", "delta_m", "delta_norm_m"))
+        self.ticks_in_attempt = 0
+
+    def initialise(self):
+        self.ticks_in_attempt = 0
+
+    def update(self):
+        self.ticks_in_attempt += 1
+        if self.ticks_in_attempt == 1:
+            return Status.RUNNING
+        relation, delta, status = self.script.pop(0)
+        self.blackboard.relation = relation
+        self.blackboard.delta_m = None if delta is None else np.array(delta)
+        self.blackboard.delta_norm_m = None if delta is None else float(np.linalg.norm(delta))
+        return status
+
+
+@pytest.fixture(autouse=True)
+def clean_blackboard():
+    py_trees.blackboard.Blackboard.clear()
+    yield
+    py_trees.blackboard.Blackboard.clear()
+
+
+def make_step(op_name, **params):
+    template = load_op_templates()[op_name]
+    values = {name: spec.default for name, spec in template.params.items()}
+    values.update(params)
+    return StepSpec(id="step", template=template, bindings={}, skill="s", recovery=None, params=values,
+                    delta=DeltaSpec(), source=Source("test", 1, 1))
+
+
+def tick_until_done(loop, context, max_ticks=100, seconds_per_tick=0.0):
+    statuses = []
+    for _ in range(max_ticks):
+        loop.tick_once()
+        statuses.append(loop.status)
+        context.scene.station.time_s += seconds_per_tick
+        if loop.status is not Status.RUNNING:
+            break
+    return statuses
+
+
+def test_alg1_updates_theta_by_each_delta_until_aligned():
+    step = make_step("scoop", theta0=0.0, eta=0.5, max_attempts=5)
+    context = RunContext(scene=FakeScene(), eye=None)
+    script = [(Relation.INDEPENDENT, [0.08], Status.FAILURE), (Relation.ONE_WAY_DOWN, [0.03], Status.FAILURE),
+              (Relation.ONE_WAY_DOWN, [0.01], Status.SUCCESS)]
+    loop = PolicyLoop("loop", ScriptedAttempt(step, script), step, context, "alg1")
+    statuses = tick_until_done(loop, context)
+    assert statuses == [Status.RUNNING] * 5 + [Status.SUCCESS]
+    thetas = [(record["theta"], record.get("theta_next")) for record in loop.attempts]
+    assert thetas == [([0.0], [-0.04]), ([-0.04], [-0.055]), ([-0.055], None)]
+    assert [record["relation"] for record in loop.attempts] == ["independent", "one_way_down", "one_way_down"]
+
+
+def test_alg2_steps_theta_by_epsilon_the_way_the_state_says():
+    step = make_step("insert", theta0=-6.0, eta=0.0, epsilon0=3.0, eta_epsilon=0.5, epsilon_min=0.5)
+    context = RunContext(scene=FakeScene(), eye=None)
+    script = [(Relation.ONE_WAY_DOWN, None, Status.FAILURE), (Relation.ONE_WAY_UP, None, Status.FAILURE),
+              (Relation.MUTUAL, None, Status.SUCCESS)]
+    loop = PolicyLoop("loop", ScriptedAttempt(step, script), step, context, "alg2")
+    assert tick_until_done(loop, context)[-1] is Status.SUCCESS
+    assert [(r["theta"], r["epsilon"]) for r in loop.attempts] == [([-6.0], 3.0), ([-3.0], 1.5), ([-4.5], 0.75)]
+
+
+def test_loop_fails_when_attempts_run_out():
+    step = make_step("scoop", max_attempts=3)
+    context = RunContext(scene=FakeScene(), eye=None)
+    script = [(Relation.INDEPENDENT, [0.05], Status.FAILURE)] * 4
+    loop = PolicyLoop("loop", ScriptedAttempt(step, script), step, context, "alg1")
+    assert tick_until_done(loop, context)[-1] is Status.FAILURE
+    assert len(loop.attempts) == 3
+    assert loop.attempts[-1]["outcome"] == "no attempts left (3)"
+
+
+def test_loop_fails_on_simulated_time_not_wall_time():
+    step = make_step("scoop", max_attempts=50, timeout_s=10.0)
+    context = RunContext(scene=FakeScene(), eye=None)
+    script = [(Relation.INDEPENDENT, [0.05], Status.FAILURE)] * 50
+    loop = PolicyLoop("loop", ScriptedAttempt(step, script), step, context, "alg1")
+    statuses = tick_until_done(loop, context, seconds_per_tick=2.0)
+    assert statuses[-1] is Status.FAILURE
+    assert "timed out after 10.0 s" in loop.attempts[-1]["outcome"]
+    assert len(loop.attempts) == 3  # 2 ticks of 2 s per attempt: at 12 s the third ends it
+
+
+def test_open_loop_baseline_makes_one_attempt():
+    step = make_step("scoop", max_attempts=5)
+    context = RunContext(scene=FakeScene(), eye=None, recovery=False)
+    script = [(Relation.INDEPENDENT, [0.05], Status.FAILURE)] * 5
+    loop = PolicyLoop("loop", ScriptedAttempt(step, script), step, context, "alg1")
+    assert tick_until_done(loop, context)[-1] is Status.FAILURE
+    assert len(loop.attempts) == 1
+
+
+def test_a_failed_skill_repeats_with_the_same_theta():
+    step = make_step("scoop", theta0=0.2, max_attempts=2)
+    context = RunContext(scene=FakeScene(), eye=None)
+    script = [(None, None, Status.FAILURE), (Relation.ONE_WAY_DOWN, [0.0], Status.SUCCESS)]
+    loop = PolicyLoop("loop", ScriptedAttempt(step, script), step, context, "alg1")
+    assert tick_until_done(loop, context)[-1] is Status.SUCCESS
+    assert loop.attempts[0]["theta_next"] == [0.2]
