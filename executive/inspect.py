@@ -45,18 +45,15 @@ def load(path: Path) -> tuple[dict, list[dict], dict | None, str | None]:
     return records[0], ticks, outcome, warning
 
 
-def statuses_at(ticks: list[dict], tick: int) -> tuple[dict[str, tuple[str, str]], set[str]]:
-    """Each node's last status and message up to ``tick``, and the nodes visited at it."""
+def statuses_at(ticks: list[dict], tick: int) -> dict[str, tuple[str, str]]:
+    """Each node's status and message at ``tick``: tick lines list only what changed."""
     latest: dict[str, tuple[str, str]] = {}
-    visited: set[str] = set()
     for line in ticks:
         if line["tick"] > tick:
             break
-        visited = set()
         for node_id, status, message in line["nodes"]:
             latest[node_id] = (status, message)
-            visited.add(node_id)
-    return latest, visited
+    return latest
 
 
 def stand_in_tree(nodes: list[dict], statuses: dict[str, tuple[str, str]]) -> py_trees.behaviour.Behaviour:
@@ -119,7 +116,7 @@ def render(path: Path, tick: int | None = None) -> str:
              f"recovery {'on' if header['recovery'] else 'off'}, regions: {header['regions']}"]
     if warning:
         lines.append(f"warning: {warning}")
-    statuses, visited = statuses_at(ticks, tick)
+    statuses = statuses_at(ticks, tick)
     time_s = next((t["time_s"] for t in ticks if t["tick"] == tick), 0.0)
     lines.append(f"\ntree at tick {tick} of {last} ({time_s:.2f} s simulated):")
     root = stand_in_tree(header["tree"], statuses)

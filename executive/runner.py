@@ -93,9 +93,7 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
                              for s in task.steps],
                    "tree": nodes})
         tree = py_trees.trees.BehaviourTree(root)
-        snapshot = py_trees.visitors.SnapshotVisitor()
-        tree.visitors.append(snapshot)
-        behaviours = {ids[b.id]: b for b in preorder(root)}
+        watch = NodeWatch(root, ids)
         status, reason = "tick_limit", f"no outcome after {task.max_ticks} ticks"
         for tick in range(1, task.max_ticks + 1):
             context.events.clear()
@@ -113,9 +111,8 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
                     attempts.append(event)
             if options.log_ticks:
                 log.write({"type": "tick", "tick": tick, "time_s": scene.station.time_s,
-                           "nodes": [[ids[uid], str(s.value), behaviours[ids[uid]].feedback_message]
-                                     for uid, s in snapshot.visited.items() if uid in ids],
-                           "blackboard": _blackboard(task), "events": context.events, "frames": frames})
+                           "nodes": watch.changes(), "blackboard": _blackboard(task),
+                           "events": context.events, "frames": frames})
             if root.status in (Status.SUCCESS, Status.FAILURE):
                 status = "success" if root.status is Status.SUCCESS else "failure"
                 reason = _last_message(root)
@@ -140,6 +137,27 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
     return RunResult(status=status, ticks=tick, time_s=time_s, ground_truth=truth,
                      success_ground_truth=success_truth, log_path=log.path, frames_dir=frames_dir,
                      checks=checks, attempts=attempts, reason=reason)
+
+
+class NodeWatch:
+    """Which nodes changed status or message since the last look: a tick's log line lists those,
+    so the log holds every node's state at every tick without repeating what did not change.
+    (Cheaper than py_trees' SnapshotVisitor, which visits every ticked node.)"""
+
+    def __init__(self, root: py_trees.behaviour.Behaviour, ids: dict) -> None:
+        self._nodes = [(ids[b.id], b) for b in preorder(root)]
+        self._statuses: list = [None] * len(self._nodes)
+        self._messages: list = [None] * len(self._nodes)
+
+    def changes(self) -> list[list[str]]:
+        changed = []
+        statuses, messages = self._statuses, self._messages
+        for index, (node_id, behaviour) in enumerate(self._nodes):
+            status, message = behaviour.status, behaviour.feedback_message
+            if status is not statuses[index] or message != messages[index]:
+                statuses[index], messages[index] = status, message
+                changed.append([node_id, status.value, message])
+        return changed
 
 
 def _blackboard(task: TaskSpec) -> dict:

@@ -52,16 +52,26 @@ def load_located(path: str | Path) -> Located:
     except yaml.MarkedYAMLError as error:
         mark = error.problem_mark or error.context_mark
         line, column = (mark.line + 1, mark.column + 1) if mark else (1, 1)
+        context = ""
+        if error.context and error.context_mark is not None:
+            context = (f" ({error.context} that starts at line {error.context_mark.line + 1}, "
+                       f"column {error.context_mark.column + 1})")
         raise TaskFileError(str(path), line, column,
-                            f"YAML syntax: {error.problem or error.context}") from None
+                            f"YAML syntax: {error.problem or error.context}{context}") from None
     except yaml.YAMLError as error:
         raise TaskFileError(str(path), 1, 1, f"YAML: {error}") from None
     finally:
         loader.dispose()
 
 
+_PLAIN_TAGS = {f"tag:yaml.org,2002:{name}" for name in ("str", "int", "float", "bool", "null", "map", "seq")}
+
+
 def _convert(node: yaml.Node, loader: yaml.SafeLoader, path: str) -> Located:
     line, column = node.start_mark.line + 1, node.start_mark.column + 1
+    if node.tag not in _PLAIN_TAGS:
+        raise TaskFileError(path, line, column, f"YAML tags and dates are not allowed here (got {node.tag}); "
+                                                f"write plain names, numbers and lists")
     if isinstance(node, yaml.MappingNode):
         mapping: dict[str, Located] = {}
         key_positions: dict[str, tuple[int, int]] = {}

@@ -1,0 +1,117 @@
+"""Every tree file loads and builds; every malformed file gets its line, column and a useful
+message, naming the valid choices."""
+
+from pathlib import Path
+
+import py_trees
+import pytest
+
+from executive.builder import build_tree
+from executive.context import RunContext
+from executive.errors import TaskFileError
+from executive.loader import OPS_DIRECTORY, load_op_template, load_op_templates, load_task
+
+TREES = Path(__file__).resolve().parents[2] / "trees"
+TASKS = sorted((TREES / "tasks").glob("*.yaml"))
+
+
+def test_the_eight_operations_load_once_each():
+    templates = load_op_templates()
+    assert sorted(t.number for t in templates.values()) == list(range(1, 9))
+    assert {t.algorithm for t in templates.values() if t.number >= 7} == {"alg2"}
+
+
+@pytest.mark.parametrize("path", TASKS, ids=[p.stem for p in TASKS])
+def test_every_task_loads_and_builds_a_py_trees_tree(path):
+    py_trees.blackboard.Blackboard.clear()
+    task = load_task(path)
+    root = build_tree(task, RunContext(scene=None, eye=None))
+    drawing = py_trees.display.unicode_tree(root)
+    for step in task.steps:
+        assert step.id in drawing
+    py_trees.blackboard.Blackboard.clear()
+
+
+GOOD_STEP = """  - op: scoop
+    bind: {A: spatula.blade, B: egg, C: pan}
+    skill: scoop
+"""
+HEADER = "format: contact-executive/task/1\ntask: t\nscene: egg_spatula\nsuccess: egg_on_dish\nsteps:\n"
+
+# (file text, line, column, a piece of the message)
+MALFORMED = {
+    "yaml_syntax": (HEADER + "  - op: [scoop\n", 7, 1, "flow sequence that starts at line 6, column 9"),
+    "unknown_top_key": (HEADER.replace("steps:", "stepz: []\nsteps:") + GOOD_STEP, 5, 1, "unknown key 'stepz'"),
+    "unknown_scene": (HEADER.replace("egg_spatula", "egg_spatla") + GOOD_STEP, 3, 8, "did you mean 'egg_spatula'"),
+    "unknown_op": (HEADER + GOOD_STEP.replace("op: scoop", "op: scop"), 6, 9, "did you mean 'scoop'"),
+    "unknown_skill": (HEADER + GOOD_STEP.replace("skill: scoop", "skill: scope"), 8, 12, "unknown skill 'scope'"),
+    "unknown_region": (HEADER + GOOD_STEP.replace("B: egg", "B: eggs"), 7, 33, "did you mean 'egg'"),
+    "unbound_role": (HEADER + GOOD_STEP.replace(", C: pan", ""), 7, 11, "bind is missing 'C'"),
+    "extra_role": (HEADER + GOOD_STEP.replace("C: pan", "C: pan, D: dish"), 7, 46, "unknown key 'D'"),
+    "unknown_param": (HEADER + GOOD_STEP + "    params: {theta: 0.1}\n", 9, 14, "did you mean 'theta0'"),
+    "mistyped_param": (HEADER + GOOD_STEP + "    params: {max_attempts: many}\n", 9, 28, "must be a whole number"),
+    "param_out_of_range": (HEADER + GOOD_STEP + "    params: {eta: -1}\n", 9, 19, "out of range [0.0, 10.0]"),
+    "theta_size": (HEADER + GOOD_STEP + "    delta: {components: [x, y]}\n", 6, 5, "alg1 needs 2"),
+    "bad_component": (HEADER + GOOD_STEP + "    delta: {components: [z]}\n", 9, 26, "unknown delta component 'z'"),
+    "missing_steps": (HEADER.replace("steps:\n", ""), 1, 1, "missing 'steps'"),
+    "wrong_format": (HEADER.replace("task/1", "task/9") + GOOD_STEP, 1, 9, "format must be"),
+    "duplicate_key": (HEADER + GOOD_STEP.replace("skill: scoop", "skill: scoop\n    skill: lift"), 9, 5, "duplicate key 'skill'"),
+    "duplicate_step_id": (HEADER + GOOD_STEP + GOOD_STEP, 9, 5, "step id 'scoop' is already used"),
+    "empty_steps": (HEADER.replace("steps:\n", "steps: []\n"), 5, 8, "non-empty list"),
+    "steps_not_a_list": (HEADER.replace("steps:\n", "steps: 3\n"), 5, 8, "non-empty list"),
+    "unknown_success": (HEADER.replace("egg_on_dish", "egg_on_plate") + GOOD_STEP, 4, 10, "egg_on_dish"),
+    "empty_file": ("", 1, 1, "the file is empty"),
+    "top_is_a_list": ("- 1\n", 1, 1, "a task must be a mapping"),
+    "tab_indent": (HEADER + "\t- op: scoop\n", 6, 1, "YAML syntax"),
+    "python_tag": (HEADER + "  - !!python/object:os.system {}\n", 6, 5, "tags and dates are not allowed"),
+}
+
+
+@pytest.mark.parametrize("name", sorted(MALFORMED))
+def test_malformed_task_names_line_column_and_choices(tmp_path, name):
+    text, line, column, message = MALFORMED[name]
+    path = tmp_path / f"{name}.yaml"
+    path.write_text(text)
+    with pytest.raises(TaskFileError) as caught:
+        load_task(path)
+    error = caught.value
+    assert (error.line, error.column) == (line, column), str(error)
+    assert message in error.message
+    assert str(error).startswith(f"{path}:{line}:{column}: ")
+
+
+def test_missing_task_file(tmp_path):
+    with pytest.raises(TaskFileError, match="no such file"):
+        load_task(tmp_path / "nope.yaml")
+
+
+def test_include_cycle_is_reported_with_the_chain(tmp_path):
+    (tmp_path / "a.yaml").write_text(HEADER + "  - include: b.yaml\n")
+    (tmp_path / "b.yaml").write_text(HEADER + "  - include: a.yaml\n")
+    with pytest.raises(TaskFileError, match="include cycle: a.yaml -> b.yaml -> a.yaml") as caught:
+        load_task(tmp_path / "a.yaml")
+    assert caught.value.path.endswith("b.yaml") and caught.value.line == 6
+
+
+def test_include_splices_the_other_tasks_steps(tmp_path):
+    (tmp_path / "scoop.yaml").write_text(HEADER + GOOD_STEP)
+    (tmp_path / "main.yaml").write_text(HEADER + "  - include: scoop.yaml\n" +
+                                        GOOD_STEP.replace("op: scoop", "op: lift").replace("skill: scoop", "skill: lift"))
+    task = load_task(tmp_path / "main.yaml")
+    assert [step.id for step in task.steps] == ["scoop", "lift"]
+
+
+def test_template_with_an_unknown_node_type_names_the_registry(tmp_path):
+    text = (OPS_DIRECTORY / "op5_scoop.yaml").read_text().replace("- check: {}", "- verify: {}")
+    path = tmp_path / "op5.yaml"
+    path.write_text(text)
+    with pytest.raises(TaskFileError, match="unknown node type 'verify'.*valid: alg1, alg2, check"):
+        load_op_template(path)
+
+
+def test_template_with_the_wrong_algorithm_for_its_op(tmp_path):
+    text = (OPS_DIRECTORY / "op7_insert.yaml").read_text().replace("algorithm: alg2", "algorithm: alg1")
+    path = tmp_path / "op7.yaml"
+    path.write_text(text)
+    with pytest.raises(TaskFileError, match="Op.7 uses alg2"):
+        load_op_template(path)

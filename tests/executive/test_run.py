@@ -1,0 +1,86 @@
+"""Runs end to end in a scene: the log a run writes, what inspect shows of it, and what a killed
+run leaves behind."""
+
+import json
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import py_trees
+import pytest
+
+from executive.inspect import render
+from executive.loader import load_task
+from executive.runner import RunOptions, run_task
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+@pytest.fixture(scope="module")
+def lid_run(tmp_path_factory):
+    py_trees.blackboard.Blackboard.clear()
+    out = tmp_path_factory.mktemp("lid_run")
+    result = run_task(load_task(ROOT / "trees" / "tasks" / "lid_on_pan.yaml"), RunOptions(seed=2, out_dir=out))
+    return result
+
+
+def test_run_corrects_the_lid_from_the_camera_and_seats_it(lid_run):
+    assert lid_run.status == "success"
+    assert lid_run.success_ground_truth
+    attempts = [a for a in lid_run.attempts if a["step"] == "cover_pot"]
+    assert len(attempts) >= 2  # the pot is off its nominal place: the first aim misses
+    first, last = attempts[0], attempts[-1]
+    assert first["outcome"] == "retry" and last["outcome"] == "goal reached"
+    assert first["theta_next"] != first["theta"]
+
+
+def test_log_has_a_header_a_line_per_tick_and_an_outcome(lid_run):
+    lines = [json.loads(line) for line in lid_run.log_path.read_text().splitlines()]
+    assert lines[0]["type"] == "header" and lines[0]["tree"][0]["id"] == "n0"
+    ticks = [line for line in lines if line["type"] == "tick"]
+    assert [t["tick"] for t in ticks] == list(range(1, lid_run.ticks + 1))
+    assert lines[-1]["type"] == "outcome" and lines[-1]["ground_truth"]["task_success"] is True
+    checks = [e for t in ticks for e in t["events"] if e["event"] == "check"]
+    assert all("ground_truth" in check for check in checks)
+    assert all(Path(check["frame"]).exists() for check in checks)
+    assert "ground_truth" not in json.dumps(ticks[0]["blackboard"])
+
+
+def test_inspect_draws_the_tree_and_every_attempt(lid_run):
+    text = render(lid_run.log_path)
+    assert "cover_pot (Op.1 cover, alg1)" in text and "[✓]" in text
+    attempt_rows = [line for line in text.splitlines() if line.startswith("cover_pot ")]
+    assert len(attempt_rows) == len([a for a in lid_run.attempts if a["step"] == "cover_pot"])
+    assert "outcome: success" in text
+
+
+def test_inspect_at_an_early_tick_shows_the_tree_running(lid_run):
+    assert "[*]" in render(lid_run.log_path, tick=5)
+
+
+@pytest.mark.parametrize("sent", [signal.SIGINT, signal.SIGKILL])
+def test_killed_run_leaves_valid_json_lines(tmp_path, sent):
+    log = tmp_path / "tree.jsonl"
+    process = subprocess.Popen([sys.executable, "-m", "executive", "run", "trees/tasks/serve_egg.yaml",
+                                "--out", str(tmp_path)], cwd=ROOT, stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, text=True)
+    try:
+        for _ in range(600):  # wait (bounded) until the run is well under way
+            if log.exists() and log.read_text().count("\n") > 150:
+                break
+            time.sleep(0.05)
+        process.send_signal(sent)
+        process.wait(timeout=60)
+    finally:
+        process.kill()
+    lines = log.read_text().splitlines()
+    records = [json.loads(line) for line in lines]  # every line is complete JSON
+    assert records[0]["type"] == "header" and len(records) > 150
+    if sent == signal.SIGINT:
+        assert process.returncode == 1
+        assert records[-1]["type"] == "outcome" and records[-1]["status"] == "interrupted"
+    else:
+        assert records[-1]["type"] == "tick"
+        assert "run was cut off" in render(log)
