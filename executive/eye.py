@@ -97,5 +97,6 @@ class Eye:
         if result is None:
             write_png(path, frame.rgb)
         else:
-            write_png(path, check_picture(frame.rgb, view_a, view_b, result, title=title, scale=2))
+            write_png(path, check_picture(frame.rgb, view_a, view_b, result, title=title, scale=3,
+                                          focus_padding_px=40))
         return str(path)
