@@ -7,6 +7,7 @@ printed as ``PATH:LINE:COL: message``, never as a traceback.
 from __future__ import annotations
 
 import argparse
+import importlib
 import os
 import sys
 from contextlib import contextmanager
@@ -59,7 +60,7 @@ def _parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     with _quiet_native_output():
-        import executive.runner  # noqa: F401  (imports PyBullet, which prints)
+        importlib.import_module("executive.runner")  # imports PyBullet, which prints
     from executive.inspect import LogError
     try:
         return _COMMANDS[args.command](args)

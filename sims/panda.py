@@ -43,7 +43,7 @@ class PandaArm:
         self._resolve_body = resolve_body
         self._grasp_spec = grasp
         position = transform_base_to_world[:3, 3]
-        orientation_xyzw = _quaternion_xyzw(transform_base_to_world[:3, :3])
+        orientation_xyzw = quaternion_xyzw(transform_base_to_world[:3, :3])
         self.body_id = pybullet.loadURDF(PANDA_URDF, position, orientation_xyzw, useFixedBase=True,
                                          flags=pybullet.URDF_USE_SELF_COLLISION_EXCLUDE_PARENT,
                                          physicsClientId=client_id)
@@ -124,7 +124,7 @@ class PandaArm:
         return self._held
 
 
-def _quaternion_xyzw(rotation: np.ndarray) -> tuple[float, float, float, float]:
+def quaternion_xyzw(rotation: np.ndarray) -> tuple[float, float, float, float]:
     """PyBullet's (x, y, z, w) quaternion of a rotation matrix."""
     quaternion = pin.Quaternion(np.asarray(rotation, float))
     return (quaternion.x, quaternion.y, quaternion.z, quaternion.w)

@@ -41,7 +41,8 @@ def wedge_vertices(length_m: float, width_m: float, front_thickness_m: float,
 
 @dataclass(frozen=True)
 class PanSpec:
-    """A frying pan: flat bottom, a rim of boxes leaning out, a handle along +y of its frame."""
+    """A frying pan or a pot: flat bottom, a rim of boxes leaning out by ``rim_lean_rad`` (0 for
+    a pot's wall), a handle along +y of its frame (none when ``handle_length_m`` is 0)."""
 
     radius_m: float = 0.16
     bottom_thickness_m: float = 0.004
@@ -75,17 +76,18 @@ def _pan_shapes(spec: PanSpec, rim_segments: int) -> dict[str, list]:
         shapes["positions"].append([middle * math.cos(angle), middle * math.sin(angle),
                                     spec.bottom_thickness_m + math.cos(spec.rim_lean_rad) * spec.rim_height_m / 2])
         shapes["orientations"].append(pybullet.getQuaternionFromEuler([0, -spec.rim_lean_rad, angle]))
-    shapes["shapeTypes"].append(pybullet.GEOM_BOX)
-    shapes["radii"].append(0)
-    shapes["lengths"].append(0)
-    shapes["halfExtents"].append([0.012, spec.handle_length_m / 2, 0.006])
-    shapes["positions"].append([0, spec.radius_m + spec.handle_length_m / 2, spec.rim_height_m * 0.8])
-    shapes["orientations"].append([0, 0, 0, 1])
+    if spec.handle_length_m > 0:
+        shapes["shapeTypes"].append(pybullet.GEOM_BOX)
+        shapes["radii"].append(0)
+        shapes["lengths"].append(0)
+        shapes["halfExtents"].append([0.012, spec.handle_length_m / 2, 0.006])
+        shapes["positions"].append([0, spec.radius_m + spec.handle_length_m / 2, spec.rim_height_m * 0.8])
+        shapes["orientations"].append([0, 0, 0, 1])
     return shapes
 
 
 def add_pan(client: int, spec: PanSpec, position: tuple[float, float, float], yaw_rad: float = 0.0) -> int:
-    """Pan with its bottom's underside at ``position``; the handle's end is the grasp point."""
+    """Pan (or pot) with its bottom's underside at ``position``."""
     colliding = _pan_shapes(spec, spec.segments)
     visible = _pan_shapes(spec, _MAX_VISUAL_SHAPES - 2)
     collision = pybullet.createCollisionShapeArray(
@@ -106,6 +108,33 @@ def add_pan(client: int, spec: PanSpec, position: tuple[float, float, float], ya
 def pan_handle_end_local(spec: PanSpec) -> np.ndarray:
     """Where a hand holds the pan, in the pan's frame [m]."""
     return np.array([0.0, spec.radius_m + spec.handle_length_m - 0.03, spec.rim_height_m * 0.8])
+
+
+@dataclass(frozen=True)
+class LidSpec:
+    """A pot lid: a disc, a ring underneath that seats inside the pot's wall, a knob on top.
+    The body's frame is the disc's bottom centre."""
+
+    radius_m: float = 0.10
+    ring_radius_m: float = 0.087
+    knob_height_m: float = 0.03
+    mass_kg: float = 0.5
+    friction: float = 0.6
+    rgba: tuple[float, float, float, float] = (0.85, 0.85, 0.3, 1.0)
+
+
+def add_lid(client: int, spec: LidSpec, position: tuple[float, float, float]) -> int:
+    types = [pybullet.GEOM_CYLINDER] * 3
+    radii = [spec.radius_m, spec.ring_radius_m, 0.015]
+    lengths = [0.005, 0.012, spec.knob_height_m]
+    positions = [[0, 0, 0.0025], [0, 0, -0.006], [0, 0, 0.005 + spec.knob_height_m / 2]]
+    colours = [spec.rgba, spec.rgba, (0.1, 0.1, 0.1, 1.0)]
+    collision = pybullet.createCollisionShapeArray(types, radii=radii, lengths=lengths,
+                                                   collisionFramePositions=positions, physicsClientId=client)
+    visual = pybullet.createVisualShapeArray(types, radii=radii, lengths=lengths, visualFramePositions=positions,
+                                             rgbaColors=colours, physicsClientId=client)
+    body = pybullet.createMultiBody(spec.mass_kg, collision, visual, position, physicsClientId=client)
+    return _finish(client, body, spec.friction)
 
 
 @dataclass(frozen=True)

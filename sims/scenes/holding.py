@@ -12,6 +12,7 @@ import pinocchio as pin
 import pybullet
 
 from skills.ik import solve_ik
+from sims.panda import quaternion_xyzw
 from sims.station import Station
 
 # Tool z (the approach axis of the Panda hand) pointing down, tool x along world x.
@@ -26,11 +27,6 @@ def transform(position: np.ndarray, rotation: np.ndarray = np.eye(3)) -> np.ndar
     return matrix
 
 
-def rotation_xyzw(rotation: np.ndarray) -> tuple[float, float, float, float]:
-    quaternion = pin.Quaternion(np.asarray(rotation, float))
-    return (quaternion.x, quaternion.y, quaternion.z, quaternion.w)
-
-
 def put_in_hand(station: Station, arm_name: str, object_name: str,
                 transform_object_to_world: np.ndarray, transform_object_to_tool: np.ndarray) -> None:
     """Set-up only: pose the arm by IK so the object sits at the given pose in its hand, place
@@ -43,7 +39,7 @@ def put_in_hand(station: Station, arm_name: str, object_name: str,
     reached = arm.kinematics.transform_tool_to_world(solution.q_rad).homogeneous
     object_to_world = reached @ transform_object_to_tool
     pybullet.resetBasePositionAndOrientation(body, object_to_world[:3, 3],
-                                             rotation_xyzw(object_to_world[:3, :3]),
+                                             quaternion_xyzw(object_to_world[:3, :3]),
                                              physicsClientId=station.client_id)
     for link in range(-1, pybullet.getNumJoints(arm.body_id, physicsClientId=station.client_id)):
         for object_link in range(-1, pybullet.getNumJoints(body, physicsClientId=station.client_id)):

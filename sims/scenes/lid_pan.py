@@ -11,15 +11,14 @@ force limit and drops back, so the retry squeezes harder first (the recovery ``r
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pinocchio as pin
 import pybullet
 
 from sims.panda import GraspSpec
-from sims.parts import THIN_MARGIN_M
+from sims.parts import LidSpec, PanSpec, add_lid, add_pan
 from sims.scenes.holding import TOOL_DOWN, put_in_hand, tool_pose_for, transform
 from sims.station import PhysicsSpec, Station, StationSpec
 from skills.motion import CartesianPath, Grasp, Hold, Release, SkillSequence, Waypoint
@@ -27,8 +26,7 @@ from skills.motion import CartesianPath, Grasp, Hold, Release, SkillSequence, Wa
 POT_NOMINAL_WORLD = np.array([0.30, 0.0, 0.0])
 POT_RADIUS_M = 0.09
 POT_HEIGHT_M = 0.08
-LID_RADIUS_M = 0.10
-LID_RING_RADIUS_M = 0.082  # the ring under the lid that seats inside the pot's wall
+LID_RADIUS_M = LidSpec().radius_m
 ASIDE_OFFSET_WORLD = np.array([0.0, -0.24, 0.0])  # where Op.2 sets the lid down, from the pot
 LID_PHYSICS = PhysicsSpec(time_step_s=1.0 / 240.0, control_period_s=1.0 / 120.0, solver_iterations=50)
 
@@ -52,57 +50,8 @@ def sample_params(rng: np.random.Generator, lid_on_pot: bool = False) -> LidScen
                           lid_on_pot=lid_on_pot)
 
 
-def _add_pot(client: int, position: np.ndarray) -> int:
-    segments = 16
-    types, halves, radii, lengths, positions, orientations = [], [], [], [], [], []
-    types.append(pybullet.GEOM_CYLINDER)
-    halves.append([0, 0, 0])
-    radii.append(POT_RADIUS_M)
-    lengths.append(0.006)
-    positions.append([0, 0, 0.003])
-    orientations.append([0, 0, 0, 1])
-    for k in range(segments - 2):  # the visual array takes at most 16 shapes
-        angle = 2 * math.pi * k / (segments - 2)
-        types.append(pybullet.GEOM_BOX)
-        halves.append([0.003, POT_RADIUS_M * math.pi / (segments - 2) * 1.1, POT_HEIGHT_M / 2])
-        radii.append(0)
-        lengths.append(0)
-        positions.append([POT_RADIUS_M * math.cos(angle), POT_RADIUS_M * math.sin(angle), POT_HEIGHT_M / 2])
-        orientations.append(pybullet.getQuaternionFromEuler([0, 0, angle]))
-    collision = pybullet.createCollisionShapeArray(types, radii=radii, lengths=lengths, halfExtents=halves,
-                                                   collisionFramePositions=positions,
-                                                   collisionFrameOrientations=orientations,
-                                                   physicsClientId=client)
-    visual = pybullet.createVisualShapeArray(types, radii=radii, lengths=lengths, halfExtents=halves,
-                                             visualFramePositions=positions,
-                                             visualFrameOrientations=orientations,
-                                             rgbaColors=[(0.75, 0.2, 0.15, 1.0)] * len(types),
-                                             physicsClientId=client)
-    body = pybullet.createMultiBody(1.5, collision, visual, tuple(position), physicsClientId=client)
-    pybullet.changeDynamics(body, -1, lateralFriction=0.8, physicsClientId=client)
-    return body
-
-
-def _add_lid(client: int, mass_kg: float) -> int:
-    """Disc with a ring underneath and a knob; frame at the disc's bottom centre."""
-    types = [pybullet.GEOM_CYLINDER, pybullet.GEOM_CYLINDER, pybullet.GEOM_CYLINDER]
-    radii = [LID_RADIUS_M, LID_RING_RADIUS_M, 0.015]
-    lengths = [0.005, 0.012, 0.03]
-    positions = [[0, 0, 0.0025], [0, 0, -0.006], [0, 0, 0.02]]
-    collision = pybullet.createCollisionShapeArray(types, radii=radii, lengths=lengths,
-                                                   collisionFramePositions=positions,
-                                                   physicsClientId=client)
-    visual = pybullet.createVisualShapeArray(types, radii=radii, lengths=lengths,
-                                             visualFramePositions=positions,
-                                             rgbaColors=[(0.85, 0.85, 0.3, 1.0), (0.85, 0.85, 0.3, 1.0),
-                                                         (0.1, 0.1, 0.1, 1.0)],
-                                             physicsClientId=client)
-    body = pybullet.createMultiBody(mass_kg, collision, visual, (0, 0, 1.0), physicsClientId=client)
-    pybullet.changeDynamics(body, -1, lateralFriction=0.6, collisionMargin=THIN_MARGIN_M,
-                            physicsClientId=client)
-    return body
-
-
+POT = PanSpec(radius_m=POT_RADIUS_M, bottom_thickness_m=0.006, rim_height_m=POT_HEIGHT_M, rim_lean_rad=0.0,
+              handle_length_m=0.0, mass_kg=1.5, friction=0.8, rgba=(0.75, 0.2, 0.15, 1.0), segments=14)
 KNOB_IN_LID = transform(np.array([0.0, 0.0, 0.03]), TOOL_DOWN)
 
 
@@ -120,8 +69,8 @@ class LidPanScene:
                                gui=gui)
         client = self.station.client_id
         self.pot_world = POT_NOMINAL_WORLD + np.array([*params.pot_offset_m, 0.0])
-        self.station.add_object("pot", _add_pot(client, self.pot_world))
-        self.station.add_object("lid", _add_lid(client, params.lid_mass_kg))
+        self.station.add_object("pot", add_pan(client, POT, tuple(self.pot_world)))
+        self.station.add_object("lid", add_lid(client, replace(LidSpec(), mass_kg=params.lid_mass_kg), (0, 0, 1.0)))
         self.lid_to_tool = np.linalg.inv(KNOB_IN_LID)
         if params.lid_on_pot:
             lid_pose = transform(self.pot_world + [0, 0, POT_HEIGHT_M])
