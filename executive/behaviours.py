@@ -6,7 +6,7 @@ skill by one control period per tick, never more, so a tick never blocks; the ru
 world between ticks. Check leaves ask perception (executive.eye) — never the simulator's state.
 
 Every leaf of a step reads and writes that step's blackboard namespace ``/<step id>``:
-theta, epsilon, attempt (written by the policy loop), relation, delta_m, delta_norm_m,
+theta, epsilon, attempt, attempts (written by the policy loop), relation, delta_m, delta_norm_m,
 look_before (written by checks and looks).
 """
 

@@ -3,8 +3,8 @@
 py_trees' own Retry cannot change parameters between attempts and its Timeout reads the wall
 clock, so these are written here, timed in simulated seconds.
 
-Lifecycle: ``initialise`` (the loop starts) sets Θ ← Θ0, ε ← ε0, attempt ← 1 on the step's
-blackboard. Each tick the child runs (recovery, skill, check); ``update`` then looks at it:
+Lifecycle: ``initialise`` (the loop starts) sets Θ ← Θ0, ε ← ε0, attempt ← 1 and an empty
+record of attempts on the step's blackboard. Each tick the child runs (recovery, skill, check); ``update`` then looks at it:
 
 * RUNNING: RUNNING.
 * SUCCESS: the check saw the goal; the attempt is recorded and the loop SUCCEEDS.
@@ -36,8 +36,8 @@ class PolicyLoop(py_trees.decorators.Decorator):
             raise ValueError(f"unknown algorithm {algorithm!r}; valid: alg1, alg2")
         self.step, self.context, self.algorithm = step, context, algorithm
         self.blackboard = step_blackboard(
-            self, step, writes=("theta", "epsilon", "attempt", "relation", "delta_m", "delta_norm_m"))
-        self.attempts: list[dict] = []
+            self, step, writes=("theta", "epsilon", "attempt", "relation", "delta_m", "delta_norm_m",
+                                "attempts"))
         self._started_s = 0.0
 
     @property
@@ -50,7 +50,7 @@ class PolicyLoop(py_trees.decorators.Decorator):
         self.blackboard.epsilon = float(params.get("epsilon0", 0.0))
         self.blackboard.attempt = 1
         self._clear_observation()
-        self.attempts = []
+        self.blackboard.attempts = []
         self._started_s = self.context.now_s()
 
     def update(self) -> Status:
@@ -92,8 +92,13 @@ class PolicyLoop(py_trees.decorators.Decorator):
         self.feedback_message = f"{outcome} after {self.blackboard.attempt} attempt(s)"
         return status
 
+    @property
+    def attempts(self) -> list[dict]:
+        """Every attempt so far: Θ and ε before, S and δ seen, the outcome, Θ and ε after."""
+        return self.blackboard.attempts
+
     def _log(self, record: dict) -> None:
-        self.attempts.append(record)
+        self.blackboard.attempts = self.blackboard.attempts + [record]
         self.context.events.append(record)
 
     def _clear_observation(self) -> None:

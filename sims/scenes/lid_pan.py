@@ -22,6 +22,7 @@ from sims.parts import LidSpec, PanSpec, add_lid, add_pan
 from sims.scenes.holding import TOOL_DOWN, put_in_hand, tool_pose_for, transform
 from sims.station import PhysicsSpec, Station, StationSpec
 from skills.motion import CartesianPath, Grasp, Hold, Release, SkillSequence, Waypoint
+from skills.primitives import slide
 
 POT_NOMINAL_WORLD = np.array([0.30, 0.0, 0.0])
 POT_RADIUS_M = 0.09
@@ -104,9 +105,7 @@ class LidPanScene:
 
     def _let_go(self, period: float) -> list:
         arm = self.station.arms["right"]
-        return [Release("release_lid", arm),
-                CartesianPath("retreat", arm, lambda tool: [Waypoint(
-                    transform(tool.translation + [0, 0, 0.08], tool.rotation), 0.5)], period)]
+        return [Release("release_lid", arm), slide("retreat", arm, np.array([0.0, 0.0, 0.08]), 0.5, period)]
 
     def place_lid(self, standoff_m=np.zeros(2)):
         """Op.1: (re)take the lid, carry it over the aim point (nominal − Θ), lower it onto the
