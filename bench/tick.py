@@ -3,11 +3,12 @@
     python bench/tick.py [--repeats 200] [--skill-ticks 50]
 
 Both trees are built for trees/tasks/serve_egg.yaml and run to completion, many times: ours with
-its policy loops, blackboard, checks and the runner's per-tick scan of node changes, but a stub
+its policy loops, blackboard, checks and the runner's visitor that collects the visited nodes
+for the log, but a stub
 world (skills that take --skill-ticks ticks and do nothing, a camera that sees each goal met);
 the bare one with py_trees' Sequence and PassThrough and no-op leaves of the same durations.
-Ratios are ours over bare, per tick, measured alternately in the same run: the tree alone, and
-with the runner's scan for the log of which nodes changed. The last line is JSON.
+Ratios are ours over bare, per tick, measured alternately in the same run: the tree (with the
+visitor), and with the log line's node list built too. The last line is JSON.
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ from executive.builder import build_tree, preorder, structure
 from executive.context import RunContext
 from executive.eye import Observation
 from executive.loader import load_task
-from executive.runner import NodeWatch
+from executive.runner import VisitedNodes
 from perception.hierarchy import Relation
 from skills.skill import SkillFeedback, SkillStatus
 
@@ -33,16 +34,20 @@ TASK = Path(__file__).resolve().parent.parent / "trees" / "tasks" / "serve_egg.y
 
 
 class StubSkill:
+    """Takes ``ticks`` steps and does nothing; its feedback is made once, so the stub's own cost
+    stays out of the executive's."""
+
     def __init__(self, name: str, ticks: int) -> None:
         self.name, self.ticks, self.done = name, ticks, 0
+        self._running = SkillFeedback(SkillStatus.RUNNING, 0.5, name, np.zeros(6))
+        self._finished = SkillFeedback(SkillStatus.SUCCEEDED, 1.0, name, np.zeros(6))
 
     def start(self) -> None:
         self.done = 0
 
     def step(self) -> SkillFeedback:
         self.done += 1
-        status = SkillStatus.SUCCEEDED if self.done >= self.ticks else SkillStatus.RUNNING
-        return SkillFeedback(status, self.done / self.ticks, self.name, np.zeros(6))
+        return self._finished if self.done >= self.ticks else self._running
 
     def cancel(self) -> None:
         pass
@@ -123,12 +128,13 @@ def main() -> None:
     task = load_task(TASK)
     ours_root = build_tree(task, RunContext(scene=StubScene(args.skill_ticks), eye=StubEye(task)))
     ours = py_trees.trees.BehaviourTree(ours_root)
-    watch = NodeWatch(ours_root, structure(ours_root)[1])
+    visited = VisitedNodes(structure(ours_root)[1])
+    ours.visitors.append(visited)
     bare = py_trees.trees.BehaviourTree(bare_copy(ours_root, args.skill_ticks))
     assert len(preorder(bare.root)) == len(preorder(ours_root))
     seconds = {"tree": 0.0, "tree_and_log_scan": 0.0, "bare": 0.0}
     ticks = dict.fromkeys(seconds, 0)
-    runs = {"tree": (ours, lambda: None), "tree_and_log_scan": (ours, watch.changes),
+    runs = {"tree": (ours, lambda: None), "tree_and_log_scan": (ours, visited.lines),
             "bare": (bare, lambda: None)}
     for _ in range(args.repeats):
         for name, (tree, after_tick) in runs.items():

@@ -46,7 +46,8 @@ def load(path: Path) -> tuple[dict, list[dict], dict | None, str | None]:
 
 
 def statuses_at(ticks: list[dict], tick: int) -> dict[str, tuple[str, str]]:
-    """Each node's status and message at ``tick``: tick lines list only what changed."""
+    """Each node's status and message at ``tick``: a tick line lists the nodes it visited, the
+    others keep what they had."""
     latest: dict[str, tuple[str, str]] = {}
     for line in ticks:
         if line["tick"] > tick:

@@ -2,8 +2,8 @@
 that is killed leaves a valid log up to its last tick.
 
     {"type": "header", "format": "contact-executive/log/1", task, seed, versions, tree: [...]}
-    {"type": "tick", "tick": n, "time_s": t, "nodes": [[id, status, message], ...] (the nodes
-     whose status or message changed at this tick; the rest are as they were),
+    {"type": "tick", "tick": n, "time_s": t, "nodes": [[id, status, message], ...] (every node
+     the tick visited; the others are as they were),
      "blackboard": {step: {theta, epsilon, attempt, relation, delta_m}}, "events": [...],
      "frames": [...]}
     {"type": "outcome", "status": ..., "ground_truth": {...}, ...}

@@ -93,7 +93,8 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
                              for s in task.steps],
                    "tree": nodes})
         tree = py_trees.trees.BehaviourTree(root)
-        watch = NodeWatch(root, ids)
+        visited = VisitedNodes(ids)
+        tree.visitors.append(visited)
         status, reason = "tick_limit", f"no outcome after {task.max_ticks} ticks"
         for tick in range(1, task.max_ticks + 1):
             context.events.clear()
@@ -111,7 +112,7 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
                     attempts.append(event)
             if options.log_ticks:
                 log.write({"type": "tick", "tick": tick, "time_s": scene.station.time_s,
-                           "nodes": watch.changes(), "blackboard": _blackboard(task),
+                           "nodes": visited.lines(), "blackboard": _blackboard(task),
                            "events": context.events, "frames": frames})
             if root.status in (Status.SUCCESS, Status.FAILURE):
                 status = "success" if root.status is Status.SUCCESS else "failure"
@@ -139,25 +140,22 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
                      checks=checks, attempts=attempts, reason=reason)
 
 
-class NodeWatch:
-    """Which nodes changed status or message since the last look: a tick's log line lists those,
-    so the log holds every node's state at every tick without repeating what did not change.
-    (Cheaper than py_trees' SnapshotVisitor, which visits every ticked node.)"""
+class VisitedNodes(py_trees.visitors.VisitorBase):
+    """Collects the nodes a tick visits, for that tick's log line: [id, status, message] each."""
 
-    def __init__(self, root: py_trees.behaviour.Behaviour, ids: dict) -> None:
-        self._nodes = [(ids[b.id], b) for b in preorder(root)]
-        self._statuses: list = [None] * len(self._nodes)
-        self._messages: list = [None] * len(self._nodes)
+    def __init__(self, ids: dict) -> None:
+        super().__init__(full=False)
+        self._ids = ids
+        self._visited: list = []
 
-    def changes(self) -> list[list[str]]:
-        changed = []
-        statuses, messages = self._statuses, self._messages
-        for index, (node_id, behaviour) in enumerate(self._nodes):
-            status, message = behaviour.status, behaviour.feedback_message
-            if status is not statuses[index] or message != messages[index]:
-                statuses[index], messages[index] = status, message
-                changed.append([node_id, status.value, message])
-        return changed
+    def initialise(self) -> None:
+        self._visited = []
+
+    def run(self, behaviour: py_trees.behaviour.Behaviour) -> None:
+        self._visited.append(behaviour)
+
+    def lines(self) -> list[list[str]]:
+        return [[self._ids[b.id], b.status.value, b.feedback_message] for b in self._visited]
 
 
 def _blackboard(task: TaskSpec) -> dict:
