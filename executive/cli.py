@@ -1,4 +1,4 @@
-"""The command line: ``executive run | validate | inspect | ops`` (also ``python -m executive``).
+"""The command line: ``executive run | validate | inspect | ops | bench`` (also ``python -m executive``).
 
 Exit codes: 0 the tree succeeded (or the files are valid), 1 the tree failed, 2 bad input —
 printed as ``PATH:LINE:COL: message``, never as a traceback.
@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import json
 import os
 import sys
 from contextlib import contextmanager
@@ -54,6 +55,14 @@ def _parser() -> argparse.ArgumentParser:
     inspect.add_argument("log", type=Path, metavar="LOG")
     inspect.add_argument("--tick", type=int, default=None, help="the tick to draw (default: the last)")
     commands.add_parser("ops", help="list the eight operation templates")
+    bench = commands.add_parser("bench", help="many seeded trials: success rates, attempts, agreement")
+    bench.add_argument("task", type=Path, metavar="TASK.yaml")
+    bench.add_argument("--trials", type=int, required=True)
+    bench.add_argument("--seed", type=int, default=0, help="first seed; trials use seed, seed+1, ...")
+    bench.add_argument("--workers", type=int, default=1, help="worker processes, each its own simulator")
+    bench.add_argument("--no-recovery", action="store_true", help="one attempt per operation (open loop)")
+    bench.add_argument("--out", type=Path, default=None, help="output folder (default runs/bench-<task>)")
+    bench.add_argument("--json", action="store_true", help="end with one JSON line of the summary")
     return parser
 
 
@@ -114,7 +123,23 @@ def _run(args: argparse.Namespace) -> int:
     return EXIT_SUCCESS if result.status == "success" else EXIT_FAILURE
 
 
-_COMMANDS = {"ops": _ops, "validate": _validate, "inspect": _inspect, "run": _run}
+def _bench(args: argparse.Namespace) -> int:
+    from executive.bench import BenchOptions, run_bench, table
+    if args.trials < 1 or args.workers < 1:
+        print(f"{args.task}:1:1: --trials and --workers must be at least 1", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    mode = "open-loop" if args.no_recovery else "recovery"
+    out = args.out or Path("runs") / f"bench-{args.task.stem}-{mode}"
+    summary = run_bench(args.task, BenchOptions(trials=args.trials, seed=args.seed, workers=args.workers,
+                                                recovery=not args.no_recovery, out_dir=out))
+    print(table(summary))
+    print(f"trials: {out / 'trials.jsonl'}")
+    if args.json:
+        print(json.dumps(summary))
+    return EXIT_SUCCESS
+
+
+_COMMANDS = {"ops": _ops, "validate": _validate, "inspect": _inspect, "run": _run, "bench": _bench}
 
 
 if __name__ == "__main__":

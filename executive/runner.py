@@ -105,7 +105,8 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
                     if event.get("frame"):
                         frames.append(event["frame"])
                     if event["relation"] not in ("accompanied", "left_behind"):
-                        truth = scene.station.true_relation(*(entry.regions[r][0] for r in event["pair"]))
+                        (object_a, links_a), (object_b, links_b) = (entry.regions[r] for r in event["pair"])
+                        truth = scene.station.true_relation(object_a, object_b, links_a=links_a, links_b=links_b)
                         event["ground_truth"] = {"relation": None if truth is None else truth.value}
                     checks.append(event)
                 else:

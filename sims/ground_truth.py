@@ -14,10 +14,13 @@ from perception.hierarchy import Relation
 
 
 def true_relation(body_id_image: np.ndarray, body_a: int, mask_a: np.ndarray, body_b: int,
-                  mask_b: np.ndarray, min_visible_px: int = 3) -> Relation | None:
+                  mask_b: np.ndarray, min_visible_px: int = 3,
+                  link_image: np.ndarray | None = None, links_a: tuple[int, ...] | None = None,
+                  links_b: tuple[int, ...] | None = None) -> Relation | None:
     """The relation the segmentation buffer gives, or None when it cannot say.
 
-    body_id_image: HxW body ids of the scene render; mask_a, mask_b: the amodal masks.
+    body_id_image: HxW body ids of the scene render; mask_a, mask_b: the amodal masks; with
+    link_image, links_a/links_b restrict what counts as seeing A or B to those links.
     A body counts as seen in the overlap when at least ``min_visible_px`` pixels of the overlap,
     away from its edge (the outermost pixel ring is left out), show it: along a long edge of a
     thin sheet, rasterisation shows a few pixels of whatever lies beneath, which does not make
@@ -31,8 +34,13 @@ def true_relation(body_id_image: np.ndarray, body_a: int, mask_a: np.ndarray, bo
                       borderType=cv2.BORDER_CONSTANT, borderValue=0).astype(bool)
     if not inner.any():  # regions that only touch along an edge
         return Relation.INDEPENDENT
-    seen_a = np.count_nonzero(inner & (body_id_image == body_a)) >= min_visible_px
-    seen_b = np.count_nonzero(inner & (body_id_image == body_b)) >= min_visible_px
+    shows_a, shows_b = body_id_image == body_a, body_id_image == body_b
+    if link_image is not None and links_a is not None:
+        shows_a &= np.isin(link_image, links_a)
+    if link_image is not None and links_b is not None:
+        shows_b &= np.isin(link_image, links_b)
+    seen_a = np.count_nonzero(inner & shows_a) >= min_visible_px
+    seen_b = np.count_nonzero(inner & shows_b) >= min_visible_px
     if seen_a and seen_b:
         return Relation.MUTUAL
     if seen_a:

@@ -217,8 +217,9 @@ def add_spatula(client: int, spec: SpatulaSpec, position: tuple[float, float, fl
                                               physicsClientId=client)
     neck_half = (0.003, spec.blade_width_m / 2, 0.014)
     neck = pybullet.createCollisionShape(pybullet.GEOM_BOX, halfExtents=neck_half, physicsClientId=client)
-    neck_visual = pybullet.createVisualShape(pybullet.GEOM_BOX, halfExtents=neck_half, rgbaColor=spec.rgba,
-                                             physicsClientId=client)
+    # The neck is dark like the handle: seen over the egg it must not pass for the blade.
+    neck_visual = pybullet.createVisualShape(pybullet.GEOM_BOX, halfExtents=neck_half,
+                                             rgbaColor=(0.1, 0.1, 0.1, 1.0), physicsClientId=client)
     handle_half = (spec.handle_length_m / 2, 0.008, 0.005)
     handle = pybullet.createCollisionShape(pybullet.GEOM_BOX, halfExtents=handle_half, physicsClientId=client)
     handle_visual = pybullet.createVisualShape(pybullet.GEOM_BOX, halfExtents=handle_half,

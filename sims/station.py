@@ -180,11 +180,15 @@ class Station:
         return bool(pybullet.getContactPoints(self.body(name_a), self.body(name_b),
                                               physicsClientId=self.client_id))
 
-    def true_relation(self, name_a: str, name_b: str, frame: Frame | None = None) -> Relation | None:
-        """The occlusion relation the renderer shows (None: a third body hides the overlap)."""
+    def true_relation(self, name_a: str, name_b: str, frame: Frame | None = None,
+                      links_a: tuple[int, ...] | None = None,
+                      links_b: tuple[int, ...] | None = None) -> Relation | None:
+        """The occlusion relation the renderer shows (None: a third body hides the overlap);
+        ``links_*`` make an object's region those links only, as in ``template``."""
         frame = frame if frame is not None else self.render()
-        mask_a, mask_b = self.template(name_a).mask, self.template(name_b).mask
-        return true_relation(frame.body_id, self.body(name_a), mask_a, self.body(name_b), mask_b)
+        mask_a, mask_b = self.template(name_a, links_a).mask, self.template(name_b, links_b).mask
+        return true_relation(frame.body_id, self.body(name_a), mask_a, self.body(name_b), mask_b,
+                             link_image=frame.link_index, links_a=links_a, links_b=links_b)
 
     def faults(self, max_distance_m: float = 1.5) -> list[SceneFault]:
         """Objects whose state is not physical or has left the station."""

@@ -1,0 +1,113 @@
+"""Many seeded trials of a task: success from the ground truth beside the tree's own verdict,
+attempts per success, and how often the camera's S agreed with the segmentation's.
+
+Trials run in worker processes, each with its own simulator. Each finished trial is appended
+to ``trials.jsonl`` in the output folder at once, so a killed bench loses no finished trial; a
+trial that crashes counts as a failure with its reason.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import traceback
+from collections import Counter
+from dataclasses import dataclass
+from multiprocessing import get_context
+from pathlib import Path
+
+import py_trees
+
+from executive.loader import load_task
+from executive.runner import RunOptions, run_task
+
+
+@dataclass(frozen=True)
+class BenchOptions:
+    trials: int
+    seed: int = 0
+    workers: int = 1
+    recovery: bool = True
+    out_dir: Path = Path("runs/bench")
+
+
+def run_trial(job: tuple[str, int, bool, str]) -> dict:
+    """One trial, never raising: its outcome, attempts and checks, or the crash's reason."""
+    task_path, seed, recovery, out_dir = job
+    try:
+        py_trees.blackboard.Blackboard.clear()
+        result = run_task(load_task(task_path), RunOptions(seed=seed, out_dir=Path(out_dir) / f"seed{seed}",
+                                                           recovery=recovery, save_frames=False,
+                                                           log_ticks=False))
+    except Exception as error:  # a crash is a failed trial with its reason, not a lost one
+        return {"seed": seed, "status": "crash", "success": False, "tree_success": False,
+                "reason": f"{type(error).__name__}: {error}",
+                "where": traceback.format_exc(limit=-1).strip().splitlines()[-2:], "attempts": {}, "checks": []}
+    attempts = Counter(record["step"] for record in result.attempts)
+    checks = [{"step": c["step"], "relation": c["relation"],
+               "true_relation": (c.get("ground_truth") or {}).get("relation")}
+              for c in result.checks if "ground_truth" in c]
+    return {"seed": seed, "status": result.status, "success": result.success_ground_truth,
+            "tree_success": result.status == "success", "reason": result.reason,
+            "attempts": dict(attempts), "checks": checks, "time_s": result.time_s,
+            "ground_truth": result.ground_truth}
+
+
+def summarise(records: list[dict], task_name: str, recovery: bool) -> dict:
+    trials = len(records)
+    successes = [r for r in records if r["success"]]
+    checks = [c for r in records for c in r["checks"] if c["true_relation"] is not None]
+    by_truth: dict[str, list[bool]] = {}
+    for check in checks:
+        by_truth.setdefault(check["true_relation"], []).append(check["relation"] == check["true_relation"])
+    failures = Counter(r["reason"] if r["status"] == "crash" else r["status"] for r in records if not r["success"])
+    return {
+        "task": task_name, "recovery": recovery, "trials": trials, "successes": len(successes),
+        "success_rate": round(len(successes) / trials, 4) if trials else 0.0,
+        "tree_success_rate": round(sum(r["tree_success"] for r in records) / trials, 4) if trials else 0.0,
+        "mean_attempts": round(sum(sum(r["attempts"].values()) for r in successes) / len(successes), 3)
+        if successes else None,
+        "estimator_agreement": round(sum(c["relation"] == c["true_relation"] for c in checks) / len(checks), 4)
+        if checks else None,
+        "estimator_agreement_by_true_state": {state: {"checks": len(v), "agreement": round(sum(v) / len(v), 4)}
+                                              for state, v in sorted(by_truth.items())},
+        "checks": len(checks), "failures": dict(failures),
+    }
+
+
+def run_bench(task_path: Path, options: BenchOptions) -> dict:
+    task = load_task(task_path)  # bad input fails here, before any worker starts
+    out_dir = Path(options.out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    jobs = [(str(task_path), options.seed + index, options.recovery, str(out_dir))
+            for index in range(options.trials)]
+    records = []
+    with (out_dir / "trials.jsonl").open("w", encoding="utf-8") as log, \
+            get_context("spawn").Pool(options.workers) as pool:
+        for record in pool.imap_unordered(run_trial, jobs):
+            records.append(record)
+            log.write(json.dumps(record) + "\n")
+            log.flush()
+            _progress(len(records), options.trials, sum(r["success"] for r in records))
+    print(file=sys.stderr)
+    records.sort(key=lambda r: r["seed"])
+    return summarise(records, task.name, options.recovery)
+
+
+def _progress(done: int, total: int, successes: int, width: int = 30) -> None:
+    filled = round(width * done / total)
+    sys.stderr.write(f"\r[{'#' * filled}{'.' * (width - filled)}] {done}/{total} trials, "
+                     f"{successes} succeeded")
+    sys.stderr.flush()
+
+
+def table(summary: dict) -> str:
+    rows = [("trials", summary["trials"]), ("success (ground truth)", f"{summary['success_rate']:.1%}"),
+            ("tree's own verdict", f"{summary['tree_success_rate']:.1%}"),
+            ("mean attempts per success", summary["mean_attempts"]),
+            ("estimator agreement", "-" if summary["estimator_agreement"] is None
+             else f"{summary['estimator_agreement']:.1%} of {summary['checks']} checks")]
+    rows += [(f"  when truly {state}", f"{v['agreement']:.1%} of {v['checks']}")
+             for state, v in summary["estimator_agreement_by_true_state"].items()]
+    rows += [(f"failures: {reason}", count) for reason, count in summary["failures"].items()]
+    return "\n".join(f"{name:32s} {value}" for name, value in rows)

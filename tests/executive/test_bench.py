@@ -1,0 +1,34 @@
+"""executive bench: trials counted from the ground truth, kept as they finish, crashes kept."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+from executive.bench import run_trial, summarise
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def test_bench_cli_ends_with_the_json_summary_and_keeps_every_trial(tmp_path):
+    result = subprocess.run([sys.executable, "-m", "executive", "bench", "trees/tasks/lid_on_pan.yaml",
+                             "--trials", "2", "--seed", "2", "--workers", "2", "--json", "--out", str(tmp_path)],
+                            cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stderr
+    summary = json.loads(result.stdout.strip().splitlines()[-1])
+    for key in ("trials", "successes", "success_rate", "tree_success_rate", "mean_attempts",
+                "estimator_agreement"):
+        assert key in summary
+    assert summary["trials"] == 2 and summary["successes"] == 2
+    trials = [json.loads(line) for line in (tmp_path / "trials.jsonl").read_text().splitlines()]
+    assert sorted(t["seed"] for t in trials) == [2, 3]
+    assert all(t["checks"] and all(c["true_relation"] for c in t["checks"]) for t in trials)
+
+
+def test_a_trial_that_crashes_is_a_failure_with_its_reason(tmp_path):
+    record = run_trial((str(tmp_path / "missing.yaml"), 0, True, str(tmp_path)))
+    assert record["status"] == "crash" and not record["success"]
+    assert "no such file" in record["reason"]
+    summary = summarise([record], "t", True)
+    assert summary["trials"] == 1 and summary["success_rate"] == 0.0
+    assert list(summary["failures"].values()) == [1]
