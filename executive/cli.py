@@ -76,6 +76,10 @@ def main(argv: list[str] | None = None) -> int:
     except (TaskFileError, LogError) as error:
         print(error, file=sys.stderr)
         return EXIT_BAD_INPUT
+    except OSError as error:  # e.g. an output folder that cannot be written
+        where = error.filename or getattr(args, "out", None) or "."
+        print(f"{where}:1:1: {error.strerror or error}", file=sys.stderr)
+        return EXIT_BAD_INPUT
 
 
 def _ops(args: argparse.Namespace) -> int:

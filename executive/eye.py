@@ -77,7 +77,6 @@ class Eye:
             if not mask.any():
                 return np.full((2, 3), np.nan)
             points.append(pixel_to_plane_world(self.pinhole, region_centroid_px(mask), plane))
-        self.frames_taken += 1
         return np.array(points)
 
     def _delta(self, view_a: ObjectView, view_b: ObjectView, delta: DeltaSpec) -> tuple[np.ndarray, float | None]:

@@ -38,6 +38,8 @@ def load(path: Path) -> tuple[dict, list[dict], dict | None, str | None]:
         records, warning = read_log(path)
     except (ValueError, UnicodeDecodeError) as error:
         raise LogError(str(error)) from None
+    except OSError as error:
+        raise LogError(f"{path}:1:1: cannot read the log: {error.strerror or error}") from None
     if not records or records[0].get("type") != "header" or records[0].get("format") != LOG_FORMAT:
         raise LogError(f"{path}:1:1: not a tree status log (its first line must be a {LOG_FORMAT} header)")
     ticks = [r for r in records if r.get("type") == "tick"]

@@ -6,6 +6,7 @@ raises TaskFileError at the offending line and column, naming the valid choices.
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Any
 
@@ -66,6 +67,8 @@ def _number(node: Located, what: str, minimum: float | None = None, maximum: flo
     value = node.value
     if isinstance(value, bool) or not isinstance(value, (int, float)) or (integer and not isinstance(value, int)):
         raise node.error(f"{what} must be {'a whole number' if integer else 'a number'}, got {_kind(value)}")
+    if not math.isfinite(value):
+        raise node.error(f"{what} must be a finite number, got {value}")
     if minimum is not None and value < minimum or maximum is not None and value > maximum:
         low = "-inf" if minimum is None else minimum
         high = "inf" if maximum is None else maximum

@@ -72,10 +72,14 @@ def versions() -> dict[str, str]:
 
 def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
     entry = SCENES[task.scene]
-    scene = entry.build(entry.sample_params(np.random.default_rng(options.seed)), gui=options.gui)
     out_dir = Path(options.out_dir)
     frames_dir = out_dir / "frames" if options.save_frames else None
-    log = TreeLog(out_dir / "tree.jsonl")
+    log = TreeLog(out_dir / "tree.jsonl")  # first: a folder that cannot be written fails before the simulator starts
+    try:
+        scene = entry.build(entry.sample_params(np.random.default_rng(options.seed)), gui=options.gui)
+    except BaseException:
+        log.close()
+        raise
     checks, attempts = [], []
     status, reason, tick = "interrupted", "", 0
     try:

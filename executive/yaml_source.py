@@ -60,6 +60,8 @@ def load_located(path: str | Path) -> Located:
                             f"YAML syntax: {error.problem or error.context}{context}") from None
     except yaml.YAMLError as error:
         raise TaskFileError(str(path), 1, 1, f"YAML: {error}") from None
+    except RecursionError:
+        raise TaskFileError(str(path), 1, 1, "YAML nests too deep (or an alias refers to itself)") from None
     finally:
         loader.dispose()
 

@@ -53,3 +53,16 @@ def test_inspect_of_something_that_is_not_a_log_exits_2(tmp_path):
     result = executive("inspect", str(junk))
     assert result.returncode == 2 and "not a tree status log" in result.stderr
     assert "Traceback" not in result.stderr
+
+
+def test_inspect_of_a_folder_exits_2(tmp_path):
+    result = executive("inspect", str(tmp_path))
+    assert result.returncode == 2 and "cannot read the log" in result.stderr
+    assert "Traceback" not in result.stderr
+
+
+def test_unwritable_output_folder_exits_2(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder")
+    result = executive("run", "trees/tasks/lid_on_pan.yaml", "--out", str(blocker / "run"))
+    assert result.returncode == 2 and "Traceback" not in result.stderr

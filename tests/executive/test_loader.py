@@ -63,6 +63,8 @@ MALFORMED = {
     "empty_file": ("", 1, 1, "the file is empty"),
     "top_is_a_list": ("- 1\n", 1, 1, "a task must be a mapping"),
     "tab_indent": (HEADER + "\t- op: scoop\n", 6, 1, "YAML syntax"),
+    "not_a_number": (HEADER + GOOD_STEP + "    params: {eta: .nan}\n", 9, 19, "must be a finite number"),
+    "self_alias": (HEADER.replace("steps:\n", "steps: &loop [*loop]\n"), 1, 1, "alias refers to itself"),
     "python_tag": (HEADER + "  - !!python/object:os.system {}\n", 6, 5, "tags and dates are not allowed"),
 }
 
