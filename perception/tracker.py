@@ -1,0 +1,251 @@
+"""Tracking a planar object's region with a particle filter (paper, Sec. IV-A).
+
+State: the object's pose in the world, T_object_to_world (4x4). A planar object's image region
+at pose T is its template (region and colours at t = 0, pose T0) carried by the homography the
+plane induces between T0 and T, seen through the pinhole camera.
+
+    motion (Eq. 1):     T_t⁽ᵏ⁾ = exp(n⁽ᵏ⁾) · ΔT_t · T_{t−1}⁽ᵏ⁾     ΔT_t: the holding hand's motion
+                                                                 over the frame [world], identity
+                                                                 for an object lying still;
+                                                                 n⁽ᵏ⁾ ~ N(0, diag(σ_v², σ_ω²))
+    likelihood (Eq. 6): E = Ec^Cc · Ee
+        Ee (Eq. 3–4) = 1 / (1 + exp(−Ge · (−D_ch + Ce))),  D_ch = mean distance [px] from the
+                        particle's boundary pixels to the image's edges (one distance transform)
+        Ec (Eq. 5)   = 1 − |R_c Δ R_e| / |R_e|, on samples of a band along the boundary: R_e the
+                        band inside the particle's region, R_c where the image has the target's
+                        colour (inside and out)
+    non-shielded:       samples that fall where the object was hidden at the previous frame (the
+                        caller's ``hidden`` mask, from the last hierarchy estimate) are not scored.
+
+Everything is numpy and OpenCV on arrays; randomness comes from the Generator passed in.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from perception.hierarchy import ObjectView
+from perception.misalignment import PinholeCamera
+
+
+@dataclass(frozen=True)
+class TrackerParams:
+    """particles: how many poses are kept. translation_sigma_m, rotation_sigma_rad: the motion
+    noise per frame. edge_gain (Ge) [1/px], edge_offset_px (Ce), colour_power (Cc): Eq. 4 and 6.
+    band_px: how far inside and outside the boundary colour is sampled [px]. colour_tolerance:
+    L1 over RGB within which a pixel has the target's colour. canny_low/high: edge thresholds.
+    max_points: boundary and band samples kept per frame (spread evenly)."""
+
+    particles: int = 200
+    translation_sigma_m: tuple[float, float, float] = (0.002, 0.002, 0.0005)
+    rotation_sigma_rad: tuple[float, float, float] = (0.002, 0.002, 0.01)
+    edge_gain: float = 1.0
+    edge_offset_px: float = 3.0
+    colour_power: float = 2.0
+    band_px: int = 3
+    colour_tolerance: float = 90.0
+    canny_low: int = 40
+    canny_high: int = 120
+    max_points: int = 240
+
+    def __post_init__(self) -> None:
+        if self.particles < 1 or self.max_points < 8 or self.band_px < 1:
+            raise ValueError(f"TrackerParams needs particles >= 1, max_points >= 8, band_px >= 1; got "
+                             f"{self.particles}, {self.max_points}, {self.band_px}")
+
+
+@dataclass(frozen=True)
+class TrackEstimate:
+    """pose: the weighted mean pose (4x4, object to world); view: the template carried there
+    (amodal mask and expected colours); likelihood: the best particle's E; effective_particles:
+    1 / Σw², how many particles still carry the estimate."""
+
+    pose: np.ndarray
+    view: ObjectView
+    likelihood: float
+    effective_particles: float
+
+
+def _rotation(axis_angle: np.ndarray) -> np.ndarray:
+    """Rotation matrices (…x3x3) of axis-angle vectors (…x3), by Rodrigues' formula."""
+    angle = np.linalg.norm(axis_angle, axis=-1, keepdims=True)
+    axis = axis_angle / np.maximum(angle, 1e-12)
+    x, y, z = axis[..., 0], axis[..., 1], axis[..., 2]
+    zero = np.zeros_like(x)
+    skew = np.stack([np.stack([zero, -z, y], -1), np.stack([z, zero, -x], -1),
+                     np.stack([-y, x, zero], -1)], -2)
+    angle = angle[..., None]
+    return np.eye(3) + np.sin(angle) * skew + (1 - np.cos(angle)) * skew @ skew
+
+
+def project(camera: PinholeCamera, points_world: np.ndarray) -> np.ndarray:
+    """Pixels (…x2, u, v) of world points (…x3); points behind the camera come out far away."""
+    world_to_camera = np.linalg.inv(camera.transform_camera_to_world)
+    in_camera = points_world @ world_to_camera[:3, :3].T + world_to_camera[:3, 3]
+    depth = np.where(in_camera[..., 2] > 1e-6, in_camera[..., 2], 1e-6)
+    return np.stack([camera.fx_px * in_camera[..., 0] / depth + camera.cx_px,
+                     camera.fy_px * in_camera[..., 1] / depth + camera.cy_px], -1)
+
+
+def back_project_to_plane(camera: PinholeCamera, pixels: np.ndarray, plane_to_world: np.ndarray) -> np.ndarray:
+    """World points where the rays through ``pixels`` (Nx2) meet the plane z = 0 of a frame."""
+    rotation = camera.transform_camera_to_world[:3, :3]
+    origin = camera.transform_camera_to_world[:3, 3]
+    rays = np.stack([(pixels[:, 0] - camera.cx_px) / camera.fx_px,
+                     (pixels[:, 1] - camera.cy_px) / camera.fy_px, np.ones(len(pixels))], -1) @ rotation.T
+    normal, point = plane_to_world[:3, 2], plane_to_world[:3, 3]
+    distance = ((point - origin) @ normal) / (rays @ normal)
+    return origin + distance[:, None] * rays
+
+
+class PlanarTracker:
+    """Tracks one planar object. ``initial`` is its template at t = 0 (region and colours from
+    an unoccluded view) and ``initial_pose`` its pose then (4x4, object to world; the plane is
+    the object frame's z = 0, through the visible face)."""
+
+    def __init__(self, camera: PinholeCamera, initial: ObjectView, initial_pose: np.ndarray,
+                 rng: np.random.Generator, params: TrackerParams = TrackerParams()) -> None:
+        if not initial.mask.any():
+            raise ValueError("initial.mask is empty: a tracker needs the object's region at t = 0")
+        self.camera, self.params, self.rng = camera, params, rng
+        self.template = initial
+        self.initial_pose = np.asarray(initial_pose, float)
+        self.particles = np.repeat(self.initial_pose[None], params.particles, axis=0)
+        self.weights = np.full(params.particles, 1.0 / params.particles)
+        mask_u8 = initial.mask.astype(np.uint8)
+        boundary_px, inner_px, outer_px = _band_samples(mask_u8, params.band_px, params.max_points)
+        to_object = np.linalg.inv(self.initial_pose)
+        self._points = {name: (back_project_to_plane(camera, px.astype(float), self.initial_pose)
+                               @ to_object[:3, :3].T + to_object[:3, 3])
+                        for name, px in (("boundary", boundary_px), ("inner", inner_px), ("outer", outer_px))}
+        self._colours = initial.appearance[inner_px[:, 1], inner_px[:, 0]].astype(np.float32)
+        # Outside the region the target's colour is judged against its median colour.
+        self._typical_colour = np.median(self._colours, axis=0)
+        rows, cols = np.nonzero(initial.mask)
+        corners = np.array([[cols.min(), rows.min()], [cols.max(), rows.min()], [cols.max(), rows.max()],
+                            [cols.min(), rows.max()]], float)
+        self._corners_px = corners.astype(np.float32)
+        self._corners_object = back_project_to_plane(camera, corners, self.initial_pose) @ to_object[:3, :3].T \
+            + to_object[:3, 3]
+        self.estimate = self._estimate_view(self.initial_pose, 1.0)
+
+    def step(self, image: np.ndarray, hand_motion_world: np.ndarray | None = None,
+             hidden: np.ndarray | None = None) -> TrackEstimate:
+        """One frame: predict with the hand's motion (4x4 world delta, None: still), weigh by
+        the image, resample. ``hidden``: HxW bool, where the object was covered last frame."""
+        params = self.params
+        if hand_motion_world is not None:
+            self.particles = np.asarray(hand_motion_world, float)[None] @ self.particles
+        self.particles = self._perturb(self.particles)
+        likelihood = self._likelihood(image, self.particles, hidden)
+        weights = self.weights * likelihood
+        total = weights.sum()
+        self.weights = weights / total if total > 0 else np.full(params.particles, 1.0 / params.particles)
+        best = float(likelihood.max())
+        effective = float(1.0 / np.sum(self.weights ** 2))
+        mean = _mean_pose(self.particles, self.weights)
+        self._resample()
+        self.estimate = self._estimate_view(mean, best, effective)
+        return self.estimate
+
+    # --- internals -----------------------------------------------------------------------------
+    def _perturb(self, poses: np.ndarray) -> np.ndarray:
+        count = len(poses)
+        noise = np.zeros((count, 4, 4))
+        noise[:, :3, :3] = _rotation(self.rng.normal(0.0, 1.0, (count, 3)) * np.array(self.params.rotation_sigma_rad))
+        noise[:, :3, 3] = self.rng.normal(0.0, 1.0, (count, 3)) * np.array(self.params.translation_sigma_m)
+        noise[:, 3, 3] = 1.0
+        # Turn each pose about its own origin, then shift it: the noise lives at the object.
+        perturbed = poses.copy()
+        perturbed[:, :3, :3] = noise[:, :3, :3] @ poses[:, :3, :3]
+        perturbed[:, :3, 3] = poses[:, :3, 3] + noise[:, :3, 3]
+        return perturbed
+
+    def _pixels(self, poses: np.ndarray, points_object: np.ndarray) -> np.ndarray:
+        """Pixels (PxNx2) of object-frame points under each of P poses."""
+        world = np.einsum("pij,nj->pni", poses[:, :3, :3], points_object) + poses[:, None, :3, 3]
+        return project(self.camera, world)
+
+    def _likelihood(self, image: np.ndarray, poses: np.ndarray, hidden: np.ndarray | None) -> np.ndarray:
+        params = self.params
+        height, width = image.shape[:2]
+        grey = cv2.cvtColor(image, cv2.COLOR_RGB2GRAY)
+        edges = cv2.Canny(grey, params.canny_low, params.canny_high)
+        # Capped: with no edge at all the transform is ~FLT_MAX, and 100 px is as bad as any.
+        distance = np.minimum(cv2.distanceTransform(255 - edges, cv2.DIST_L2, 3), 100.0)
+
+        def lookup(pixels: np.ndarray):
+            u = np.clip(np.rint(pixels[..., 0]).astype(int), 0, width - 1)
+            v = np.clip(np.rint(pixels[..., 1]).astype(int), 0, height - 1)
+            inside = (pixels[..., 0] >= 0) & (pixels[..., 0] < width) & (pixels[..., 1] >= 0) & (pixels[..., 1] < height)
+            usable = inside if hidden is None else inside & ~hidden[v, u]
+            return u, v, usable
+
+        u, v, usable = lookup(self._pixels(poses, self._points["boundary"]))
+        counted = np.maximum(usable.sum(axis=1), 1)
+        chamfer = np.where(usable, distance[v, u], 0.0).sum(axis=1) / counted
+        exponent = np.clip(-params.edge_gain * (-chamfer + params.edge_offset_px), -50.0, 50.0)
+        edge_term = 1.0 / (1.0 + np.exp(exponent))
+
+        u, v, inner_ok = lookup(self._pixels(poses, self._points["inner"]))
+        inner_match = np.abs(image[v, u].astype(np.float32) - self._colours[None]).sum(-1) <= params.colour_tolerance
+        u, v, outer_ok = lookup(self._pixels(poses, self._points["outer"]))
+        outer_match = np.abs(image[v, u].astype(np.float32) - self._typical_colour).sum(-1) <= params.colour_tolerance
+        region = np.maximum(inner_ok.sum(axis=1), 1)
+        differing = (inner_ok & ~inner_match).sum(axis=1) + (outer_ok & outer_match).sum(axis=1)
+        colour_term = np.clip(1.0 - differing / region, 0.0, 1.0)
+        seen = usable.sum(axis=1) >= 4
+        return np.where(seen, colour_term ** params.colour_power * edge_term, 1e-6)
+
+    def _resample(self) -> None:
+        count = self.params.particles
+        positions = (self.rng.random() + np.arange(count)) / count
+        indices = np.minimum(np.searchsorted(np.cumsum(self.weights), positions), count - 1)
+        self.particles = self.particles[indices]
+        self.weights = np.full(count, 1.0 / count)
+
+    def _estimate_view(self, pose: np.ndarray, likelihood: float, effective: float | None = None) -> TrackEstimate:
+        corners = project(self.camera, self._corners_object @ pose[:3, :3].T + pose[:3, 3]).astype(np.float32)
+        homography = cv2.getPerspectiveTransform(self._corners_px, corners)
+        height, width = self.template.mask.shape
+        mask = cv2.warpPerspective(self.template.mask.astype(np.uint8), homography, (width, height),
+                                   flags=cv2.INTER_NEAREST) > 0
+        appearance = cv2.warpPerspective(self.template.appearance, homography, (width, height),
+                                         flags=cv2.INTER_NEAREST)
+        return TrackEstimate(pose=pose, view=ObjectView(mask=mask, appearance=appearance),
+                             likelihood=likelihood,
+                             effective_particles=float(self.params.particles if effective is None else effective))
+
+
+def _band_samples(mask_u8: np.ndarray, band_px: int, max_points: int) -> tuple[np.ndarray, ...]:
+    """Pixels (Nx2, u v) on the region's boundary, a band just inside it and one just outside,
+    each thinned evenly to at most max_points."""
+    kernel = np.ones((3, 3), np.uint8)
+    boundary = mask_u8 - cv2.erode(mask_u8, kernel)
+    inner = cv2.erode(mask_u8, kernel, iterations=band_px) - cv2.erode(mask_u8, kernel, iterations=band_px + 1)
+    outer = cv2.dilate(mask_u8, kernel, iterations=band_px + 1) - cv2.dilate(mask_u8, kernel, iterations=band_px)
+    samples = []
+    for band in (boundary, inner, outer):
+        rows, cols = np.nonzero(band)
+        points = np.stack([cols, rows], -1)
+        if len(points) > max_points:
+            points = points[np.linspace(0, len(points) - 1, max_points).astype(int)]
+        samples.append(points)
+    return tuple(samples)
+
+
+def _mean_pose(poses: np.ndarray, weights: np.ndarray) -> np.ndarray:
+    """Weighted mean: translations averaged, rotations by the chordal mean (SVD projection)."""
+    mean = np.eye(4)
+    mean[:3, 3] = weights @ poses[:, :3, 3]
+    summed = np.einsum("p,pij->ij", weights, poses[:, :3, :3])
+    u, _, vt = np.linalg.svd(summed)
+    rotation = u @ vt
+    if np.linalg.det(rotation) < 0:
+        u[:, -1] *= -1
+        rotation = u @ vt
+    mean[:3, :3] = rotation
+    return mean

@@ -1,0 +1,97 @@
+"""The particle filter on synthetic frames: a red sheet moving under a camera looking down."""
+
+import cv2
+import numpy as np
+import pytest
+
+from perception.hierarchy import ObjectView
+from perception.misalignment import PinholeCamera
+from perception.tracker import PlanarTracker, TrackerParams, back_project_to_plane, project
+
+WIDTH_PX, HEIGHT_PX = 320, 240
+CAMERA = PinholeCamera(300.0, 300.0, 159.5, 119.5,
+                       np.array([[1.0, 0, 0, 0], [0, -1.0, 0, 0], [0, 0, -1.0, 0.8], [0, 0, 0, 1]]))
+SHEET_HALF_M = (0.06, 0.04)
+OCCLUDER = np.zeros((HEIGHT_PX, WIDTH_PX), bool)
+OCCLUDER[:, 175:] = True  # a green sheet over the right of the view
+
+
+def pose(x_m, y_m, yaw_rad):
+    transform = np.eye(4)
+    c, s = np.cos(yaw_rad), np.sin(yaw_rad)
+    transform[:3, :3] = [[c, -s, 0], [s, c, 0], [0, 0, 1]]
+    transform[:3, 3] = (x_m, y_m, 0.0)
+    return transform
+
+
+def render(transform, rng, occluded=False):
+    corners = np.array([[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]], float) * [*SHEET_HALF_M, 0]
+    pixels = project(CAMERA, corners @ transform[:3, :3].T + transform[:3, 3])
+    mask = np.zeros((HEIGHT_PX, WIDTH_PX), np.uint8)
+    cv2.fillConvexPoly(mask, np.rint(pixels).astype(np.int32), 1)
+    image = np.full((HEIGHT_PX, WIDTH_PX, 3), (110, 95, 80), np.uint8)
+    image[mask > 0] = (200, 40, 40)
+    if occluded:
+        image[OCCLUDER] = (40, 160, 60)
+    return np.clip(image + rng.normal(0, 6, image.shape), 0, 255).astype(np.uint8), mask > 0
+
+
+def track(slip, occluded=False, use_hidden=True, frames=40):
+    """Mean IoU and centre error [px] over a run where the hand reports (1 − slip) of the
+    sheet's translation each frame, and all of its rotation."""
+    rng = np.random.default_rng(5)
+    start = pose(0, 0, 0)
+    image, mask = render(start, rng)
+    appearance = np.where(mask[..., None], image, 0).astype(np.uint8)
+    tracker = PlanarTracker(CAMERA, ObjectView(mask, appearance), start, np.random.default_rng(1))
+    previous, ious, errors = start, [], []
+    for k in range(1, frames + 1):
+        current = pose(0.003 * k, 0.001 * k, 0.01 * k)
+        hand = current @ np.linalg.inv(previous)
+        hand[:3, 3] *= 1.0 - slip
+        previous = current
+        image, truth = render(current, rng, occluded)
+        estimate = tracker.step(image, hand, OCCLUDER if occluded and use_hidden else None)
+        region = estimate.view.mask
+        ious.append((region & truth).sum() / (region | truth).sum())
+        errors.append(np.linalg.norm(np.argwhere(region).mean(0) - np.argwhere(truth).mean(0)))
+    return float(np.mean(ious)), float(np.mean(errors))
+
+
+def test_plane_points_survive_back_projection_and_projection():
+    pixels = np.array([[10.0, 20.0], [300.0, 200.0], [159.5, 119.5]])
+    points = back_project_to_plane(CAMERA, pixels, pose(0.01, 0.02, 0.3))
+    np.testing.assert_allclose(points[:, 2], 0.0, atol=1e-12)
+    np.testing.assert_allclose(project(CAMERA, points), pixels, atol=1e-9)
+
+
+def test_filter_follows_a_known_hand_motion():
+    iou, error_px = track(slip=0.0)
+    assert iou >= 0.93 and error_px <= 1.0
+
+
+def test_filter_makes_up_for_a_hand_motion_30_percent_off():
+    iou, error_px = track(slip=0.3)
+    assert iou >= 0.88 and error_px <= 2.5
+
+
+def test_non_shielded_rule_keeps_a_half_hidden_sheet_where_the_whole_template_loses_it():
+    kept_iou, kept_error = track(slip=0.3, occluded=True, use_hidden=True)
+    lost_iou, lost_error = track(slip=0.3, occluded=True, use_hidden=False)
+    assert kept_iou >= 0.85 and kept_error <= 3.0
+    assert lost_error > 2 * kept_error and lost_iou < kept_iou - 0.1
+
+
+def test_same_seed_same_track():
+    assert track(slip=0.3, frames=10) == track(slip=0.3, frames=10)
+
+
+def test_empty_initial_region_is_refused():
+    empty = ObjectView(np.zeros((HEIGHT_PX, WIDTH_PX), bool), np.zeros((HEIGHT_PX, WIDTH_PX, 3), np.uint8))
+    with pytest.raises(ValueError, match="initial.mask is empty"):
+        PlanarTracker(CAMERA, empty, np.eye(4), np.random.default_rng(0))
+
+
+def test_bad_parameters_are_refused():
+    with pytest.raises(ValueError, match="particles >= 1"):
+        TrackerParams(particles=0)
