@@ -1,0 +1,75 @@
+"""Graph cuts find a rendered fried egg through a scoop, from a stale, shifted prior region."""
+
+import numpy as np
+import pytest
+
+from perception.segment import reference_colours, segment_deformable, trimap
+from sims.scenes.egg_spatula import EggSpatulaScene, sample_params
+from skills.skill import SkillStatus
+
+
+def iou(a, b):
+    return (a & b).sum() / (a | b).sum()
+
+
+def visible_egg(scene, frame):
+    return frame.body_id == scene.station.body("egg")
+
+
+FRAME_EVERY_STEPS = 12  # 10 frames/s at the 120 Hz control rate
+
+
+@pytest.fixture(scope="module")
+def scoop_frames():
+    """A frame every 0.1 s through a scoop and a lift (seed 1, a push long enough to get it)."""
+    scene = EggSpatulaScene(sample_params(np.random.default_rng(1)))
+    frames = [scene.station.render()]
+    try:
+        for skill in (scene.scoop(-0.1), scene.lift(0.08)):
+            skill.start()
+            for step in range(3000):
+                if skill.step().status is not SkillStatus.RUNNING:
+                    break
+                scene.station.step_control()
+                if step % FRAME_EVERY_STEPS == 0:
+                    frames.append(scene.station.render())
+        return [(frame, visible_egg(scene, frame)) for frame in frames]
+    finally:
+        scene.station.close()
+
+
+def test_graph_cuts_follow_the_egg_through_a_scoop(scoop_frames):
+    """Each frame's cut seeds the next; the egg's region must hold through push and lift."""
+    first_frame, first_truth = scoop_frames[0]
+    colours = reference_colours(first_frame.rgb, first_truth)  # the egg's template, at t = 0
+    prior = np.roll(first_truth, (3, -3), axis=(0, 1))  # the first prior a little off
+    scores = []
+    for frame, truth in scoop_frames:
+        region = segment_deformable(frame.rgb, prior, colours=colours)
+        scores.append(iou(region, truth))
+        prior = region
+    assert len(scores) > 30 and min(scores) >= 0.85
+
+
+def test_without_the_colour_gate_the_blade_leaks_into_the_egg(scoop_frames):
+    prior = scoop_frames[0][1]
+    scores = []
+    for frame, truth in scoop_frames:
+        region = segment_deformable(frame.rgb, prior)
+        scores.append(iou(region, truth))
+        prior = region
+    assert min(scores) < 0.8
+
+
+def test_sure_foreground_stays_inside_the_prior():
+    prior = np.zeros((40, 40), bool)
+    prior[10:30, 10:30] = True
+    labels = trimap(prior)
+    sure = labels == 1  # cv2.GC_FGD
+    assert sure.any() and not (sure & ~prior).any()
+    assert (labels[0, 0], labels[20, 20]) == (0, 1)
+
+
+def test_empty_prior_is_refused():
+    with pytest.raises(ValueError, match="prior_mask is empty"):
+        segment_deformable(np.zeros((20, 20, 3), np.uint8), np.zeros((20, 20), bool))
