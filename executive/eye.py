@@ -1,8 +1,9 @@
-"""The executive's camera: one frame per check, each region's view, and perception's verdict.
+"""The executive's camera: frames, each region's view, and perception's verdict on pairs.
 
-Regions come from the simulator's renderer ("oracle": each object rendered alone), until the
-tracker (perception/tracker.py) provides them; they are labelled so in the logs. The relation
-and δ always come from perception on the camera frame, never from the simulator's state.
+Regions come either from the camera ("tracked": executive.tracking follows them frame by
+frame at PERCEPTION_PERIOD_S, as the paper's tracker does), or from the simulator's renderer
+("oracle": each object rendered alone — ground truth, kept for ablation and labelled so in the
+logs). The relation and δ always come from perception on the camera frame.
 """
 
 from __future__ import annotations
@@ -13,12 +14,14 @@ from pathlib import Path
 import numpy as np
 
 from executive.specs import DeltaSpec
-from perception.hierarchy import HierarchyResult, ObjectView, Relation, estimate_hierarchy
+from executive.tracking import RegionTracking
+from perception.hierarchy import HierarchyResult, ObjectView, PixelLabel, Relation, estimate_hierarchy
 from perception.misalignment import Plane, misalignment_m, region_centroid_px, pixel_to_plane_world
 from perception.overlay import check_picture, write_png
 from sims.camera import Frame
 
 _AXES = {"x": 0, "y": 1}
+PERCEPTION_PERIOD_S = 0.2  # tracked regions are updated from a frame this often
 
 
 @dataclass(frozen=True)
@@ -37,15 +40,21 @@ class Eye:
     """Renders the station's head camera and asks perception about pairs of regions."""
 
     def __init__(self, station, regions: dict[str, tuple[str, tuple[int, ...] | None]],
-                 frames_dir: Path | None) -> None:
+                 frames_dir: Path | None, tracking: RegionTracking | None = None,
+                 pairs: tuple[tuple[str, str], ...] = ()) -> None:
         self.station = station
         self.regions = regions
         self.frames_dir = frames_dir
-        self.mode = "oracle"
+        self.tracking = tracking
+        self.pairs = pairs
+        self.mode = "tracked" if tracking is not None else "oracle"
         self.frames_taken = 0
         self.pinhole = station.spec.camera.pinhole()
+        self._hidden: dict[str, np.ndarray] = {}
 
     def view(self, region: str) -> ObjectView:
+        if self.tracking is not None:
+            return self.tracking.view(region)
         obj, links = self.regions[region]
         return self.station.template(obj, links)
 
@@ -53,9 +62,31 @@ class Eye:
         self.frames_taken += 1
         return self.station.render()
 
+    def perceive(self) -> Frame:
+        """A frame; tracked regions follow into it, and what each pair hides of the other
+        (from the hierarchy at this frame) is kept for the next frame's non-shielded scoring."""
+        frame = self.frame()
+        if self.tracking is not None:
+            self.tracking.step(frame.rgb, self._hidden)
+            self._hidden = self._occlusions(frame.rgb)
+        return frame
+
+    def _occlusions(self, image: np.ndarray) -> dict[str, np.ndarray]:
+        hidden: dict[str, np.ndarray] = {}
+        for region_a, region_b in self.pairs:
+            view_a, view_b = self.view(region_a), self.view(region_b)
+            if not view_a.mask.any() or not view_b.mask.any():
+                continue
+            labels = estimate_hierarchy(image, view_a, view_b).label_image(image.shape[:2])
+            covered = labels == PixelLabel.NEITHER
+            for region, covering in ((region_a, PixelLabel.VOTE_B), (region_b, PixelLabel.VOTE_A)):
+                mask = covered | (labels == covering)
+                hidden[region] = hidden[region] | mask if region in hidden else mask
+        return hidden
+
     def check_pair(self, region_a: str, region_b: str, delta: DeltaSpec, label: str) -> Observation:
         """Relation of A to B in a fresh frame, δ on the contact plane, and a saved picture."""
-        frame = self.frame()
+        frame = self.perceive()
         view_a, view_b = self.view(region_a), self.view(region_b)
         if not view_a.mask.any() or not view_b.mask.any():
             hidden = region_a if not view_a.mask.any() else region_b

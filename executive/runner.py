@@ -19,7 +19,8 @@ from py_trees.common import Status
 
 from executive.builder import build_tree, preorder, structure
 from executive.context import RunContext
-from executive.eye import Eye
+from executive.eye import PERCEPTION_PERIOD_S, Eye
+from executive.tracking import RegionTracking
 from executive.log import LOG_FORMAT, TreeLog
 from executive.specs import TaskSpec
 from sims.scenes import SCENES
@@ -83,8 +84,9 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
     checks, attempts = [], []
     status, reason, tick = "interrupted", "", 0
     try:
-        context = RunContext(scene=scene, eye=Eye(scene.station, entry.regions, frames_dir),
+        context = RunContext(scene=scene, eye=_eye(task, entry, scene, frames_dir, options.seed),
                              recovery=options.recovery)
+        perception_ticks = max(1, round(PERCEPTION_PERIOD_S / scene.station.control_period_s))
         root = build_tree(task, context)
         nodes, ids = structure(root)
         log.write({"type": "header", "format": LOG_FORMAT, "task": task.name, "task_file": task.source.path,
@@ -124,6 +126,8 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
                 reason = _last_message(root)
                 break
             scene.station.step_control()
+            if context.eye.tracking is not None and tick % perception_ticks == 0:
+                context.eye.perceive()
             if tick % FAULT_CHECK_EVERY_TICKS == 0 and (faults := scene.station.faults()):
                 status = "fault"
                 reason = "; ".join(f"{f.object_name} {f.reason}" for f in faults)
@@ -143,6 +147,19 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
     return RunResult(status=status, ticks=tick, time_s=time_s, ground_truth=truth,
                      success_ground_truth=success_truth, log_path=log.path, frames_dir=frames_dir,
                      checks=checks, attempts=attempts, reason=reason)
+
+
+def _eye(task: TaskSpec, entry, scene, frames_dir: Path | None, seed: int) -> Eye:
+    """The run's camera: regions tracked from frames, or rendered alone (oracle)."""
+    if task.perception == "oracle":
+        return Eye(scene.station, entry.regions, frames_dir)
+    checked = {tuple(step.bindings[r] for r in step.template.check.pair): step.template.check.kind
+               for step in task.steps}
+    names = sorted({region for pair in checked for region in pair})  # only what checks look at
+    pairs = tuple(sorted(pair for pair, kind in checked.items() if kind == "hierarchy"))
+    tracking = RegionTracking(scene.station, entry.regions, names, entry.deformable,
+                              np.random.default_rng([seed, 1]))
+    return Eye(scene.station, entry.regions, frames_dir, tracking, pairs)
 
 
 class VisitedNodes(py_trees.visitors.VisitorBase):

@@ -123,7 +123,7 @@ class PlanarTracker:
                         for name, px in (("boundary", boundary_px), ("inner", inner_px), ("outer", outer_px))}
         self._colours = initial.appearance[inner_px[:, 1], inner_px[:, 0]].astype(np.float32)
         # Outside the region the target's colour is judged against its median colour.
-        self._typical_colour = np.median(self._colours, axis=0)
+        self._typical_colour = np.median(initial.appearance[initial.mask].astype(np.float32), axis=0)
         rows, cols = np.nonzero(initial.mask)
         corners = np.array([[cols.min(), rows.min()], [cols.max(), rows.min()], [cols.max(), rows.max()],
                             [cols.min(), rows.max()]], float)

@@ -26,6 +26,7 @@ class SceneEntry:
     first_skill: tuple[str, object]  # the scene's operation and its default Θ, for demos and benches
     regions: dict[str, tuple[str, tuple[int, ...] | None]]  # region name -> (object, links; None: all)
     truths: tuple[str, ...]  # names of the scene's ground-truth predicates (evaluation only)
+    deformable: tuple[str, ...] = ()  # objects whose region perception cuts anew (graph cuts)
 
 
 SCENES: dict[str, SceneEntry] = {
@@ -35,7 +36,7 @@ SCENES: dict[str, SceneEntry] = {
                    egg_spatula.EggSpatulaScene.skill_names, ("spatula", "egg", "pan", "dish"), ("scoop", 0.0),
                    {"spatula": ("spatula", None), "spatula.blade": ("spatula", (-1,)),
                     "egg": ("egg", None), "pan": ("pan", None), "dish": ("dish", None)},
-                   ("egg_on_spatula", "egg_on_dish")),
+                   ("egg_on_spatula", "egg_on_dish"), deformable=("egg",)),
         SceneEntry("file_folder", "put a file into a folder held in the other hand (Op.7)",
                    insertion.sample_params, insertion.FileFolderScene,
                    insertion.FileFolderScene.skill_names, ("file", "folder"), ("insert", -6.0),

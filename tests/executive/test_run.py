@@ -84,3 +84,20 @@ def test_killed_run_leaves_valid_json_lines(tmp_path, sent):
     else:
         assert records[-1]["type"] == "tick"
         assert "run was cut off" in render(log)
+
+
+def test_tracked_regions_carry_the_folder_task_to_the_goal(tmp_path):
+    """perception: tracked — the file and folder followed by the particle filter from frames
+    after t = 0. On seed 0 the first bend leaves the file under the folder, the camera says so,
+    Alg. 2 lifts the bend and the file goes in; every check agrees with the segmentation. (Over
+    many seeds tracked regions are not yet as good as rendered ones: see issue notes.)"""
+    text = (ROOT / "trees" / "tasks" / "file_into_folder.yaml").read_text()
+    path = tmp_path / "file_tracked.yaml"
+    path.write_text(text.replace("scene: file_folder", "scene: file_folder\nperception: tracked"))
+    py_trees.blackboard.Blackboard.clear()
+    result = run_task(load_task(path), RunOptions(seed=0, out_dir=tmp_path / "run"))
+    header = json.loads(result.log_path.read_text().splitlines()[0])
+    assert header["regions"] == "tracked"
+    assert result.status == "success" and result.success_ground_truth
+    assert [check["relation"] for check in result.checks] == ["one_way_down", "mutual"]
+    assert all(check["relation"] == check["ground_truth"]["relation"] for check in result.checks)

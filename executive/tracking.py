@@ -1,0 +1,122 @@
+"""Regions from the camera, as the paper gets them: each region's template and pose are taken
+once at t = 0 (the paper's given R(0) and pose), then followed frame by frame — planar objects
+by the particle filter, moved by the holding hand's motion from the robot's own kinematics,
+deformable ones (the egg) by graph cuts seeded with their last region.
+
+The simulator is read at t = 0 only, for what the paper assumes given; after that the regions
+come from frames and the robot's joint encoders.
+"""
+
+from __future__ import annotations
+
+import cv2
+import numpy as np
+import pybullet
+
+from perception.hierarchy import ObjectView
+from perception.segment import reference_colours, segment_deformable
+from perception.tracker import PlanarTracker, TrackerParams
+
+# Fewer particles and samples than the tracker's defaults: checks need a region every 0.2 s,
+# and the simulator's render already costs ~65 ms a frame.
+EXECUTIVE_TRACKER = TrackerParams(particles=120, max_points=160)
+
+
+def _pose_4x4(position, orientation_xyzw) -> np.ndarray:
+    transform = np.eye(4)
+    transform[:3, :3] = np.array(pybullet.getMatrixFromQuaternion(orientation_xyzw)).reshape(3, 3)
+    transform[:3, 3] = position
+    return transform
+
+
+class DeformableRegion:
+    """A region cut anew each frame; its expected colours are the t = 0 template's, shifted with
+    the region's centroid."""
+
+    def __init__(self, template: ObjectView) -> None:
+        self.template = template
+        self.colours = reference_colours(template.appearance, template.mask)
+        self.view = template
+        self._centroid0 = np.argwhere(template.mask).mean(0)
+
+    def step(self, image: np.ndarray, carried_px: np.ndarray) -> ObjectView:
+        """Cut the region from a prior: the last region moved by ``carried_px`` (dx, dy), how far
+        whatever carries the object (a blade under the egg) moved since the last frame."""
+        shift = np.float32([[1, 0, carried_px[0]], [0, 1, carried_px[1]]])
+        height, width = self.view.mask.shape
+        prior = cv2.warpAffine(self.view.mask.astype(np.uint8), shift, (width, height),
+                               flags=cv2.INTER_NEAREST) > 0
+        if not prior.any():
+            return self.view
+        region = segment_deformable(image, prior, colours=self.colours)
+        if not region.any():
+            return self.view  # lost for a frame: keep the last region
+        dy, dx = np.argwhere(region).mean(0) - self._centroid0
+        shift = np.float32([[1, 0, dx], [0, 1, dy]])
+        height, width = region.shape
+        appearance = cv2.warpAffine(self.template.appearance, shift, (width, height), flags=cv2.INTER_NEAREST)
+        self.view = ObjectView(mask=region, appearance=appearance)
+        return self.view
+
+
+class RegionTracking:
+    """Follows the named regions of a station (name → (object, links)) from camera frames."""
+
+    def __init__(self, station, regions: dict[str, tuple[str, tuple[int, ...] | None]], names,
+                 deformable: tuple[str, ...], rng: np.random.Generator) -> None:
+        self.station = station
+        self.regions = {name: regions[name] for name in names}
+        camera = station.spec.camera.pinhole()
+        self.followers: dict[str, object] = {}
+        for name, (obj, links) in self.regions.items():
+            template = station.template(obj, links)
+            if obj in deformable:
+                self.followers[name] = DeformableRegion(template)
+            else:
+                pose = _pose_4x4(*station.pose(obj))
+                self.followers[name] = PlanarTracker(camera, template, pose, rng, EXECUTIVE_TRACKER)
+        self._tool_poses = self._hand_poses()
+
+    def _hand_poses(self) -> dict[str, np.ndarray]:
+        """Each arm's tool pose now, from its joint encoders, by the object it holds."""
+        poses = {}
+        for arm in self.station.arms.values():
+            held = arm.held_object()
+            if held is not None:
+                poses[held] = arm.kinematics.transform_tool_to_world(arm.joint_positions_rad()).homogeneous
+        return poses
+
+    def view(self, name: str) -> ObjectView:
+        follower = self.followers[name]
+        return follower.view if isinstance(follower, DeformableRegion) else follower.estimate.view
+
+    def step(self, image: np.ndarray, hidden: dict[str, np.ndarray]) -> None:
+        """Follow every region into ``image``; ``hidden``: where each was covered last frame.
+
+        Planar regions go first; a deformable one is then carried by the held region it lay
+        most on (the egg by the blade in the hand under it), if any, before it is cut anew.
+        """
+        hands = self._hand_poses()
+        before = {name: self.view(name).mask for name in self.followers}
+        planar = [name for name, f in self.followers.items() if not isinstance(f, DeformableRegion)]
+        for name in planar:
+            obj = self.regions[name][0]
+            motion = None
+            if obj in hands and obj in self._tool_poses:
+                motion = hands[obj] @ np.linalg.inv(self._tool_poses[obj])
+            self.followers[name].step(image, motion, hidden.get(name))
+        in_hand = [name for name in planar if self.regions[name][0] in hands]
+        for name, follower in self.followers.items():
+            if isinstance(follower, DeformableRegion):
+                follower.step(image, self._carried_px(before, name, in_hand))
+        self._tool_poses = hands
+
+    def _carried_px(self, before: dict[str, np.ndarray], name: str, carriers: list[str]) -> np.ndarray:
+        overlaps = {other: np.count_nonzero(before[name] & before[other]) for other in carriers}
+        carrier = max(overlaps, key=overlaps.get, default=None)
+        if carrier is None or overlaps[carrier] == 0:
+            return np.zeros(2)
+        now = self.view(carrier).mask
+        if not now.any() or not before[carrier].any():
+            return np.zeros(2)
+        return (np.argwhere(now).mean(0) - np.argwhere(before[carrier]).mean(0))[::-1]
