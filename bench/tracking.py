@@ -1,0 +1,147 @@
+"""Tracking benchmark: our particle filter against OpenCV's MIL tracker on recorded sequences.
+
+    python bench/tracking.py [--seed 1] [--particles 200]
+
+Sequences are recorded from the scenes, a frame every 0.1 s while a skill moves the object in
+a hand (the file sliding into the folder past the other hand, the spatula's blade through a
+scoop and a lift, the lid carried onto the pot). Ground truth per frame: the object's amodal
+region, rendered alone. Ours gets the region and pose at t = 0 and the hand's motion from the
+joint encoders (Eq. 1); MIL gets the t = 0 bounding box. Scores: IoU of the region (ours) and
+of the bounding box (both), centre error [px], frames per second of the tracking alone. The
+last line is JSON. (CSRT and KCF need opencv-contrib, not installed here.)
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from dataclasses import replace
+
+import cv2
+import numpy as np
+import pybullet
+
+from perception.tracker import PlanarTracker, TrackerParams
+from sims.scenes import SCENES
+from skills.skill import SkillStatus
+
+FRAME_EVERY_S = 0.1
+SEQUENCES = {  # name: (scene, skill, Θ, tracked object, links)
+    "file_sliding_into_folder": ("file_folder", "insert", -6.0, "file", None),
+    "blade_scoop_and_lift": ("egg_spatula", "scoop", -0.1, "spatula", (-1,)),
+    "lid_onto_pot": ("lid_on_pan", "place_lid", (0.0, 0.0), "lid", None),
+}
+
+
+def record(name: str, seed: int) -> dict:
+    scene_name, skill_name, theta, obj, links = SEQUENCES[name]
+    entry = SCENES[scene_name]
+    scene = entry.build(entry.sample_params(np.random.default_rng(seed)))
+    station = scene.station
+    arm = next(a for a in station.arms.values() if a.held_object() == obj)
+    every = max(1, round(FRAME_EVERY_S / station.control_period_s))
+    frames, truths, tools = [], [], []
+
+    def keep():
+        frames.append(station.render().rgb)
+        truths.append(station.template(obj, links).mask)
+        tools.append(arm.kinematics.transform_tool_to_world(arm.joint_positions_rad()).homogeneous)
+
+    try:
+        keep()
+        first = station.template(obj, links)
+        position, orientation = station.pose(obj)
+        pose = np.eye(4)
+        pose[:3, :3] = np.array(pybullet.getMatrixFromQuaternion(orientation)).reshape(3, 3)
+        pose[:3, 3] = position
+        skills = [scene.skill(skill_name, theta)] + ([scene.skill("lift", 0.08)] if skill_name == "scoop" else [])
+        for skill in skills:
+            skill.start()
+            for step in range(1, 5000):
+                if skill.step().status is not SkillStatus.RUNNING:
+                    break
+                station.step_control()
+                if step % every == 0:
+                    keep()
+        return {"frames": frames, "truths": truths, "tools": tools, "first": first, "pose": pose,
+                "camera": station.spec.camera.pinhole()}
+    finally:
+        station.close()
+
+
+def bbox(mask: np.ndarray) -> tuple[int, int, int, int] | None:
+    rows, cols = np.nonzero(mask)
+    if rows.size == 0:
+        return None
+    return int(cols.min()), int(rows.min()), int(cols.max() - cols.min() + 1), int(rows.max() - rows.min() + 1)
+
+
+def box_iou(a, b) -> float:
+    if a is None or b is None:
+        return 0.0
+    x0, y0 = max(a[0], b[0]), max(a[1], b[1])
+    x1, y1 = min(a[0] + a[2], b[0] + b[2]), min(a[1] + a[3], b[1] + b[3])
+    inter = max(0, x1 - x0) * max(0, y1 - y0)
+    return inter / float(a[2] * a[3] + b[2] * b[3] - inter)
+
+
+def centre(box) -> np.ndarray:
+    return np.array([box[0] + box[2] / 2, box[1] + box[3] / 2])
+
+
+def ours(sequence: dict, params: TrackerParams, seed: int) -> dict:
+    tracker = PlanarTracker(sequence["camera"], sequence["first"], sequence["pose"], np.random.default_rng(seed), params)
+    ious, box_ious, errors, seconds = [], [], [], 0.0
+    tools = sequence["tools"]
+    for index in range(1, len(sequence["frames"])):
+        motion = tools[index] @ np.linalg.inv(tools[index - 1])
+        start = time.perf_counter()
+        region = tracker.step(sequence["frames"][index], motion).view.mask
+        seconds += time.perf_counter() - start
+        truth = sequence["truths"][index]
+        ious.append((region & truth).sum() / max((region | truth).sum(), 1))
+        box_ious.append(box_iou(bbox(region), bbox(truth)))
+        errors.append(np.linalg.norm(np.argwhere(region).mean(0) - np.argwhere(truth).mean(0)) if region.any() else 1e3)
+    frames = len(sequence["frames"]) - 1
+    return {"mean_iou": round(float(np.mean(ious)), 3), "min_iou": round(float(np.min(ious)), 3),
+            "mean_box_iou": round(float(np.mean(box_ious)), 3),
+            "mean_centre_error_px": round(float(np.mean(errors)), 2), "fps": round(frames / seconds, 1)}
+
+
+def mil(sequence: dict) -> dict:
+    tracker = cv2.TrackerMIL_create()
+    frames = [cv2.cvtColor(f, cv2.COLOR_RGB2BGR) for f in sequence["frames"]]
+    tracker.init(frames[0], bbox(sequence["truths"][0]))
+    box_ious, errors, seconds = [], [], 0.0
+    for index in range(1, len(frames)):
+        start = time.perf_counter()
+        found, box = tracker.update(frames[index])
+        seconds += time.perf_counter() - start
+        truth = bbox(sequence["truths"][index])
+        box = tuple(int(v) for v in box) if found else None
+        box_ious.append(box_iou(box, truth))
+        errors.append(np.linalg.norm(centre(box) - centre(truth)) if box else 1e3)
+    return {"mean_box_iou": round(float(np.mean(box_ious)), 3),
+            "mean_centre_error_px": round(float(np.mean(errors)), 2),
+            "fps": round((len(frames) - 1) / seconds, 1)}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--particles", type=int, default=200)
+    args = parser.parse_args()
+    params = replace(TrackerParams(), particles=args.particles)
+    results = {}
+    for name in SEQUENCES:
+        sequence = record(name, args.seed)
+        results[name] = {"frames": len(sequence["frames"]), "ours": ours(sequence, params, args.seed),
+                         "opencv_mil": mil(sequence)}
+        print(f"{name}: {results[name]}")
+    print(json.dumps({"bench": "tracking", "particles": args.particles, "frame_size": "320x240",
+                      "sequences": results}))
+
+
+if __name__ == "__main__":
+    main()
