@@ -32,3 +32,26 @@ def test_a_trial_that_crashes_is_a_failure_with_its_reason(tmp_path):
     summary = summarise([record], "t", True)
     assert summary["trials"] == 1 and summary["success_rate"] == 0.0
     assert list(summary["failures"].values()) == [1]
+
+
+def test_killed_bench_keeps_every_trial_it_finished(tmp_path):
+    import os
+    import signal
+    import time
+
+    process = subprocess.Popen([sys.executable, "-m", "executive", "bench", "trees/tasks/lid_on_pan.yaml",
+                                "--trials", "8", "--workers", "2", "--out", str(tmp_path)], cwd=ROOT,
+                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    trials = tmp_path / "trials.jsonl"
+    try:
+        for _ in range(1200):  # bounded wait for two finished trials
+            if trials.exists() and trials.read_text().count("\n") >= 2:
+                break
+            time.sleep(0.05)
+        os.killpg(process.pid, signal.SIGKILL)  # the bench and its workers, without warning
+        process.wait(timeout=30)
+    finally:
+        if process.poll() is None:
+            os.killpg(process.pid, signal.SIGKILL)
+    records = [json.loads(line) for line in trials.read_text().splitlines()]
+    assert len(records) >= 2 and all("success" in r and "seed" in r for r in records)
