@@ -14,7 +14,7 @@ import numpy as np
 import pybullet
 
 from perception.hierarchy import ObjectView
-from perception.segment import reference_colours, segment_deformable
+from perception.segment import SegmentParams, reference_colours, segment_deformable
 from perception.tracker import PlanarTracker, TrackerParams
 
 # Fewer particles and samples than the tracker's defaults: checks need a region every 0.2 s,
@@ -39,13 +39,13 @@ class DeformableRegion:
         self.view = template
         self._centroid0 = np.argwhere(template.mask).mean(0)
 
-    def step(self, image: np.ndarray, carried_px: np.ndarray) -> ObjectView:
-        """Cut the region from a prior: the last region moved by ``carried_px`` (dx, dy), how far
-        whatever carries the object (a blade under the egg) moved since the last frame."""
-        shift = np.float32([[1, 0, carried_px[0]], [0, 1, carried_px[1]]])
-        height, width = self.view.mask.shape
-        prior = cv2.warpAffine(self.view.mask.astype(np.uint8), shift, (width, height),
-                               flags=cv2.INTER_NEAREST) > 0
+    def step(self, image: np.ndarray, candidate_shifts_px: list[np.ndarray]) -> ObjectView:
+        """Cut the region from a prior: the last region moved by whichever candidate shift
+        (dx, dy) — staying put, or moving as something held under it moved — lands it on the
+        most pixels of the object's colours. (A search around them was tried: it jumps to any
+        white blob, the robot's hand included.)"""
+        prior = max((self._shifted(shift) for shift in [np.zeros(2), *candidate_shifts_px]),
+                    key=lambda mask: self._colour_share(image, mask))
         if not prior.any():
             return self.view
         region = segment_deformable(image, prior, colours=self.colours)
@@ -57,6 +57,19 @@ class DeformableRegion:
         appearance = cv2.warpAffine(self.template.appearance, shift, (width, height), flags=cv2.INTER_NEAREST)
         self.view = ObjectView(mask=region, appearance=appearance)
         return self.view
+
+    def _shifted(self, shift_px: np.ndarray) -> np.ndarray:
+        matrix = np.float32([[1, 0, shift_px[0]], [0, 1, shift_px[1]]])
+        height, width = self.view.mask.shape
+        return cv2.warpAffine(self.view.mask.astype(np.uint8), matrix, (width, height),
+                              flags=cv2.INTER_NEAREST) > 0
+
+    def _colour_share(self, image: np.ndarray, mask: np.ndarray) -> float:
+        pixels = image[mask].astype(np.float32)
+        if len(pixels) == 0:
+            return 0.0
+        nearest = np.min(np.abs(pixels[:, None, :] - self.colours[None]).sum(-1), axis=1)
+        return float(np.mean(nearest <= SegmentParams().colour_tolerance))
 
 
 class RegionTracking:
@@ -93,8 +106,8 @@ class RegionTracking:
     def step(self, image: np.ndarray, hidden: dict[str, np.ndarray]) -> None:
         """Follow every region into ``image``; ``hidden``: where each was covered last frame.
 
-        Planar regions go first; a deformable one is then carried by the held region it lay
-        most on (the egg by the blade in the hand under it), if any, before it is cut anew.
+        Planar regions go first; a deformable one may then be carried by a held region it lay
+        on (the egg by the blade in the hand under it) before it is cut anew.
         """
         hands = self._hand_poses()
         before = {name: self.view(name).mask for name in self.followers}
@@ -108,15 +121,15 @@ class RegionTracking:
         in_hand = [name for name in planar if self.regions[name][0] in hands]
         for name, follower in self.followers.items():
             if isinstance(follower, DeformableRegion):
-                follower.step(image, self._carried_px(before, name, in_hand))
+                follower.step(image, self._carrier_shifts_px(before, name, in_hand))
         self._tool_poses = hands
 
-    def _carried_px(self, before: dict[str, np.ndarray], name: str, carriers: list[str]) -> np.ndarray:
-        overlaps = {other: np.count_nonzero(before[name] & before[other]) for other in carriers}
-        carrier = max(overlaps, key=overlaps.get, default=None)
-        if carrier is None or overlaps[carrier] == 0:
-            return np.zeros(2)
-        now = self.view(carrier).mask
-        if not now.any() or not before[carrier].any():
-            return np.zeros(2)
-        return (np.argwhere(now).mean(0) - np.argwhere(before[carrier]).mean(0))[::-1]
+    def _carrier_shifts_px(self, before: dict[str, np.ndarray], name: str,
+                           carriers: list[str]) -> list[np.ndarray]:
+        """(dx, dy) of each held region the deformable one lay on, since the last frame."""
+        shifts = []
+        for carrier in carriers:
+            now = self.view(carrier).mask
+            if np.count_nonzero(before[name] & before[carrier]) and now.any():
+                shifts.append((np.argwhere(now).mean(0) - np.argwhere(before[carrier]).mean(0))[::-1])
+        return shifts
