@@ -12,7 +12,7 @@ import json
 import sys
 import traceback
 from collections import Counter
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from multiprocessing import get_context
 from pathlib import Path
 
@@ -29,14 +29,18 @@ class BenchOptions:
     workers: int = 1
     recovery: bool = True
     out_dir: Path = Path("runs/bench")
+    perception: str | None = None  # overrides the task's: oracle or tracked
 
 
-def run_trial(job: tuple[str, int, bool, str]) -> dict:
+def run_trial(job: tuple[str, int, bool, str, str | None]) -> dict:
     """One trial, never raising: its outcome, attempts and checks, or the crash's reason."""
-    task_path, seed, recovery, out_dir = job
+    task_path, seed, recovery, out_dir, perception = job
     try:
         py_trees.blackboard.Blackboard.clear()
-        result = run_task(load_task(task_path), RunOptions(seed=seed, out_dir=Path(out_dir) / f"seed{seed}",
+        task = load_task(task_path)
+        if perception:
+            task = replace(task, perception=perception)
+        result = run_task(task, RunOptions(seed=seed, out_dir=Path(out_dir) / f"seed{seed}",
                                                            recovery=recovery, save_frames=False,
                                                            log_ticks=False))
     except Exception as error:  # a crash is a failed trial with its reason, not a lost one
@@ -77,9 +81,10 @@ def summarise(records: list[dict], task_name: str, recovery: bool) -> dict:
 
 def run_bench(task_path: Path, options: BenchOptions) -> dict:
     task = load_task(task_path)  # bad input fails here, before any worker starts
+    perception = options.perception or task.perception
     out_dir = Path(options.out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    jobs = [(str(task_path), options.seed + index, options.recovery, str(out_dir))
+    jobs = [(str(task_path), options.seed + index, options.recovery, str(out_dir), options.perception)
             for index in range(options.trials)]
     records = []
     with (out_dir / "trials.jsonl").open("w", encoding="utf-8") as log, \
@@ -91,7 +96,9 @@ def run_bench(task_path: Path, options: BenchOptions) -> dict:
             _progress(len(records), options.trials, sum(r["success"] for r in records))
     print(file=sys.stderr)
     records.sort(key=lambda r: r["seed"])
-    return summarise(records, task.name, options.recovery)
+    summary = summarise(records, task.name, options.recovery)
+    summary["perception"] = perception
+    return summary
 
 
 def _progress(done: int, total: int, successes: int, width: int = 30) -> None:

@@ -12,6 +12,7 @@ import json
 import os
 import sys
 from contextlib import contextmanager
+from dataclasses import replace
 from pathlib import Path
 
 from executive.errors import TaskFileError
@@ -49,6 +50,8 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--gui", action="store_true", help="open the PyBullet window")
     run.add_argument("--out", type=Path, default=None, help="output folder (default runs/<task>-seed<N>)")
     run.add_argument("--no-recovery", action="store_true", help="one attempt per operation (open loop)")
+    run.add_argument("--perception", choices=("oracle", "tracked"), default=None,
+                     help="regions from the renderer or tracked from frames (default: the task's)")
     validate = commands.add_parser("validate", help="check task files without running them")
     validate.add_argument("tasks", type=Path, nargs="+", metavar="TASK.yaml")
     inspect = commands.add_parser("inspect", help="show a run's tree at a tick and its attempts")
@@ -62,6 +65,8 @@ def _parser() -> argparse.ArgumentParser:
     bench.add_argument("--workers", type=int, default=1, help="worker processes, each its own simulator")
     bench.add_argument("--no-recovery", action="store_true", help="one attempt per operation (open loop)")
     bench.add_argument("--out", type=Path, default=None, help="output folder (default runs/bench-<task>)")
+    bench.add_argument("--perception", choices=("oracle", "tracked"), default=None,
+                       help="regions from the renderer or tracked from frames (default: the task's)")
     bench.add_argument("--json", action="store_true", help="end with one JSON line of the summary")
     return parser
 
@@ -111,6 +116,8 @@ def _run(args: argparse.Namespace) -> int:
     from executive.loader import load_task
     from executive.runner import RunOptions, run_task
     task = load_task(args.task)
+    if args.perception:
+        task = replace(task, perception=args.perception)
     out = args.out or Path("runs") / f"{task.name}-seed{args.seed}"
     with _quiet_native_output():
         result = run_task(task, RunOptions(seed=args.seed, out_dir=out, gui=args.gui,
@@ -135,7 +142,8 @@ def _bench(args: argparse.Namespace) -> int:
     mode = "open-loop" if args.no_recovery else "recovery"
     out = args.out or Path("runs") / f"bench-{args.task.stem}-{mode}"
     summary = run_bench(args.task, BenchOptions(trials=args.trials, seed=args.seed, workers=args.workers,
-                                                recovery=not args.no_recovery, out_dir=out))
+                                                recovery=not args.no_recovery, out_dir=out,
+                                                perception=args.perception))
     print(table(summary))
     print(f"trials: {out / 'trials.jsonl'}")
     if args.json:

@@ -26,7 +26,7 @@ def test_bench_cli_ends_with_the_json_summary_and_keeps_every_trial(tmp_path):
 
 
 def test_a_trial_that_crashes_is_a_failure_with_its_reason(tmp_path):
-    record = run_trial((str(tmp_path / "missing.yaml"), 0, True, str(tmp_path)))
+    record = run_trial((str(tmp_path / "missing.yaml"), 0, True, str(tmp_path), None))
     assert record["status"] == "crash" and not record["success"]
     assert "no such file" in record["reason"]
     summary = summarise([record], "t", True)
