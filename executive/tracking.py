@@ -9,6 +9,8 @@ come from frames and the robot's joint encoders.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import cv2
 import numpy as np
 import pybullet
@@ -20,6 +22,9 @@ from perception.tracker import PlanarTracker, TrackerParams
 # Fewer particles and samples than the tracker's defaults: checks need a region every 0.2 s,
 # and the simulator's render already costs ~65 ms a frame.
 EXECUTIVE_TRACKER = TrackerParams(particles=120, max_points=160)
+# What no hand holds moves only when pushed: a tenth of the noise keeps it from wandering.
+RESTING_TRACKER = replace(EXECUTIVE_TRACKER, translation_sigma_m=(0.0005, 0.0005, 0.0001),
+                          rotation_sigma_rad=(0.0005, 0.0005, 0.002))
 
 
 def _pose_4x4(position, orientation_xyzw) -> np.ndarray:
@@ -81,14 +86,15 @@ class RegionTracking:
         self.regions = {name: regions[name] for name in names}
         camera = station.spec.camera.pinhole()
         self.followers: dict[str, object] = {}
+        self._tool_poses = self._hand_poses()
         for name, (obj, links) in self.regions.items():
             template = station.template(obj, links)
             if obj in deformable:
                 self.followers[name] = DeformableRegion(template)
             else:
                 pose = _pose_4x4(*station.pose(obj))
-                self.followers[name] = PlanarTracker(camera, template, pose, rng, EXECUTIVE_TRACKER)
-        self._tool_poses = self._hand_poses()
+                params = EXECUTIVE_TRACKER if obj in self._tool_poses else RESTING_TRACKER
+                self.followers[name] = PlanarTracker(camera, template, pose, rng, params)
 
     def _hand_poses(self) -> dict[str, np.ndarray]:
         """Each arm's tool pose now, from its joint encoders, by the object it holds."""
