@@ -35,6 +35,7 @@ EGG_PHYSICS = PhysicsSpec(time_step_s=1.0 / 480.0, control_period_s=1.0 / 120.0,
 BLADE_PITCH_RAD = 0.05  # front edge down, so the edge rides on the pan
 BLADE_PRESS_M = 0.003
 NOMINAL_EGG_RADIUS_M = 0.04  # what the robot assumes; each egg's own size is drawn per seed
+MIN_PUSH_M = 0.09  # the blade's shortest push along the pan
 
 
 @dataclass(frozen=True)
@@ -126,11 +127,15 @@ class EggSpatulaScene:
 
     def scoop(self, standoff_m: float = 0.0):
         """Op.5. Push the blade along the pan (+x) under the egg's nominal place, ending with the
-        blade's centre ``standoff_m`` short of it (negative: beyond). Θ = standoff_m."""
+        blade's centre ``standoff_m`` short of it (negative: beyond). Θ = standoff_m.
+
+        The blade comes down behind the nominal egg, or further back when Θ says the egg lies
+        further back, so that it always pushes at least MIN_PUSH_M: coming down on top of an
+        egg that lies behind its nominal place would not be a scoop."""
         half = self.spatula_spec.blade_length_m / 2
         nominal_egg_x = PAN_CENTRE_WORLD[0]
-        start_x = nominal_egg_x - NOMINAL_EGG_RADIUS_M - 0.01 - half
         end_x = nominal_egg_x - standoff_m
+        start_x = min(nominal_egg_x - NOMINAL_EGG_RADIUS_M - 0.01 - half, end_x - MIN_PUSH_M)
         start = self._blade_on_pan(start_x)
         end = self._blade_on_pan(end_x)
         period = self.station.control_period_s
