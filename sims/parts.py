@@ -60,49 +60,74 @@ class PanSpec:
 _MAX_VISUAL_SHAPES = 16
 
 
-def _pan_shapes(spec: PanSpec, rim_segments: int) -> dict[str, list]:
-    """Bottom disc, rim boxes leaning out, handle: the arguments of a shape array."""
-    shapes = {"shapeTypes": [pybullet.GEOM_CYLINDER], "radii": [spec.radius_m + 0.006],
-              "lengths": [spec.bottom_thickness_m], "halfExtents": [[0, 0, 0]],
-              "positions": [[0, 0, spec.bottom_thickness_m / 2]], "orientations": [[0, 0, 0, 1]]}
+@dataclass(frozen=True)
+class Piece:
+    """One primitive of a compound body: a box (half_extents [m]) or a cylinder (radius,
+    length [m]) at a place and orientation (x, y, z, w) in the body's frame, with a colour."""
+
+    kind: int
+    position: tuple[float, float, float]
+    orientation_xyzw: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 1.0)
+    half_extents: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    radius_m: float = 0.0
+    length_m: float = 0.0
+    rgba: tuple[float, float, float, float] = (0.8, 0.8, 0.8, 1.0)
+
+
+def box(half_extents, position, orientation_xyzw=(0.0, 0.0, 0.0, 1.0), rgba=(0.8, 0.8, 0.8, 1.0)) -> Piece:
+    return Piece(pybullet.GEOM_BOX, tuple(position), tuple(orientation_xyzw), tuple(half_extents), rgba=rgba)
+
+
+def cylinder(radius_m, length_m, position, rgba=(0.8, 0.8, 0.8, 1.0)) -> Piece:
+    return Piece(pybullet.GEOM_CYLINDER, tuple(position), radius_m=radius_m, length_m=length_m, rgba=rgba)
+
+
+def add_compound(client: int, colliding: list[Piece], visible: list[Piece], mass_kg: float,
+                 position, orientation_xyzw=(0.0, 0.0, 0.0, 1.0), friction: float = 0.5) -> int:
+    """One rigid body of several primitives; ``visible`` may be coarser than ``colliding``
+    (at most 16 pieces)."""
+    if len(visible) > _MAX_VISUAL_SHAPES:
+        raise ValueError(f"at most {_MAX_VISUAL_SHAPES} visible pieces, got {len(visible)}")
+
+    def arrays(pieces: list[Piece]) -> dict:
+        return {"shapeTypes": [p.kind for p in pieces], "radii": [p.radius_m for p in pieces],
+                "lengths": [p.length_m for p in pieces], "halfExtents": [list(p.half_extents) for p in pieces]}
+
+    collision = pybullet.createCollisionShapeArray(
+        **arrays(colliding), collisionFramePositions=[list(p.position) for p in colliding],
+        collisionFrameOrientations=[list(p.orientation_xyzw) for p in colliding], physicsClientId=client)
+    visual = pybullet.createVisualShapeArray(
+        **arrays(visible), visualFramePositions=[list(p.position) for p in visible],
+        visualFrameOrientations=[list(p.orientation_xyzw) for p in visible],
+        rgbaColors=[list(p.rgba) for p in visible], physicsClientId=client)
+    body = pybullet.createMultiBody(mass_kg, collision, visual, position, orientation_xyzw,
+                                    physicsClientId=client)
+    return _finish(client, body, friction)
+
+
+def _pan_pieces(spec: PanSpec, rim_segments: int) -> list[Piece]:
+    """Bottom disc, rim boxes leaning out, handle."""
+    pieces = [cylinder(spec.radius_m + 0.006, spec.bottom_thickness_m, (0, 0, spec.bottom_thickness_m / 2),
+                       spec.rgba)]
     segment_half = spec.radius_m * math.pi / rim_segments * 1.12
     middle = spec.radius_m + 0.004 + math.sin(spec.rim_lean_rad) * spec.rim_height_m / 2
+    height = spec.bottom_thickness_m + math.cos(spec.rim_lean_rad) * spec.rim_height_m / 2
     for k in range(rim_segments):
         angle = 2 * math.pi * k / rim_segments
-        shapes["shapeTypes"].append(pybullet.GEOM_BOX)
-        shapes["radii"].append(0)
-        shapes["lengths"].append(0)
-        shapes["halfExtents"].append([0.002, segment_half, spec.rim_height_m / 2])
-        shapes["positions"].append([middle * math.cos(angle), middle * math.sin(angle),
-                                    spec.bottom_thickness_m + math.cos(spec.rim_lean_rad) * spec.rim_height_m / 2])
-        shapes["orientations"].append(pybullet.getQuaternionFromEuler([0, -spec.rim_lean_rad, angle]))
+        pieces.append(box((0.002, segment_half, spec.rim_height_m / 2),
+                          (middle * math.cos(angle), middle * math.sin(angle), height),
+                          pybullet.getQuaternionFromEuler([0, -spec.rim_lean_rad, angle]), spec.rgba))
     if spec.handle_length_m > 0:
-        shapes["shapeTypes"].append(pybullet.GEOM_BOX)
-        shapes["radii"].append(0)
-        shapes["lengths"].append(0)
-        shapes["halfExtents"].append([0.012, spec.handle_length_m / 2, 0.006])
-        shapes["positions"].append([0, spec.radius_m + spec.handle_length_m / 2, spec.rim_height_m * 0.8])
-        shapes["orientations"].append([0, 0, 0, 1])
-    return shapes
+        pieces.append(box((0.012, spec.handle_length_m / 2, 0.006),
+                          (0, spec.radius_m + spec.handle_length_m / 2, spec.rim_height_m * 0.8), rgba=spec.rgba))
+    return pieces
 
 
 def add_pan(client: int, spec: PanSpec, position: tuple[float, float, float], yaw_rad: float = 0.0) -> int:
     """Pan (or pot) with its bottom's underside at ``position``."""
-    colliding = _pan_shapes(spec, spec.segments)
-    visible = _pan_shapes(spec, _MAX_VISUAL_SHAPES - 2)
-    collision = pybullet.createCollisionShapeArray(
-        colliding["shapeTypes"], radii=colliding["radii"], lengths=colliding["lengths"],
-        halfExtents=colliding["halfExtents"], collisionFramePositions=colliding["positions"],
-        collisionFrameOrientations=colliding["orientations"], physicsClientId=client)
-    visual = pybullet.createVisualShapeArray(
-        visible["shapeTypes"], radii=visible["radii"], lengths=visible["lengths"],
-        halfExtents=visible["halfExtents"], visualFramePositions=visible["positions"],
-        visualFrameOrientations=visible["orientations"],
-        rgbaColors=[spec.rgba] * len(visible["shapeTypes"]), physicsClientId=client)
-    body = pybullet.createMultiBody(spec.mass_kg, collision, visual, position,
-                                    pybullet.getQuaternionFromEuler([0, 0, yaw_rad]),
-                                    physicsClientId=client)
-    return _finish(client, body, spec.friction)
+    visible_rim = _MAX_VISUAL_SHAPES - 1 - (spec.handle_length_m > 0)
+    return add_compound(client, _pan_pieces(spec, spec.segments), _pan_pieces(spec, min(visible_rim, spec.segments)),
+                        spec.mass_kg, position, pybullet.getQuaternionFromEuler([0, 0, yaw_rad]), spec.friction)
 
 
 def pan_handle_end_local(spec: PanSpec) -> np.ndarray:
@@ -124,17 +149,10 @@ class LidSpec:
 
 
 def add_lid(client: int, spec: LidSpec, position: tuple[float, float, float]) -> int:
-    types = [pybullet.GEOM_CYLINDER] * 3
-    radii = [spec.radius_m, spec.ring_radius_m, 0.015]
-    lengths = [0.005, 0.012, spec.knob_height_m]
-    positions = [[0, 0, 0.0025], [0, 0, -0.006], [0, 0, 0.005 + spec.knob_height_m / 2]]
-    colours = [spec.rgba, spec.rgba, (0.1, 0.1, 0.1, 1.0)]
-    collision = pybullet.createCollisionShapeArray(types, radii=radii, lengths=lengths,
-                                                   collisionFramePositions=positions, physicsClientId=client)
-    visual = pybullet.createVisualShapeArray(types, radii=radii, lengths=lengths, visualFramePositions=positions,
-                                             rgbaColors=colours, physicsClientId=client)
-    body = pybullet.createMultiBody(spec.mass_kg, collision, visual, position, physicsClientId=client)
-    return _finish(client, body, spec.friction)
+    pieces = [cylinder(spec.radius_m, 0.005, (0, 0, 0.0025), spec.rgba),
+              cylinder(spec.ring_radius_m, 0.012, (0, 0, -0.006), spec.rgba),
+              cylinder(0.015, spec.knob_height_m, (0, 0, 0.005 + spec.knob_height_m / 2), (0.1, 0.1, 0.1, 1.0))]
+    return add_compound(client, pieces, pieces, spec.mass_kg, position, friction=spec.friction)
 
 
 @dataclass(frozen=True)
@@ -314,27 +332,20 @@ def add_folder(client: int, spec: FolderSpec, position: tuple[float, float, floa
     inside = spec.length_m - spec.lip_m
     opening_angle = math.atan2(spec.gap_m, inside)
     thickness = spec.sheet_thickness_m
-    flare_centre = [0, spec.lip_m - math.cos(spec.flare_rad) * spec.flare_m / 2,
-                    thickness + spec.gap_m + math.sin(spec.flare_rad) * spec.flare_m / 2]
     curl = spec.lip_curl_m
-    curl_centre = [0, -math.cos(spec.flare_rad) * curl / 2, -math.sin(spec.flare_rad) * curl / 2]
-    halves = [[spec.width_m / 2, spec.length_m / 2, thickness / 2],
-              [spec.width_m / 2, inside / 2 / math.cos(opening_angle), thickness / 2],
-              [spec.width_m / 2, spec.flare_m / 2, thickness / 2],
-              [spec.width_m / 2, curl / 2, thickness / 2]]
-    positions = [[0, spec.length_m / 2, 0], [0, spec.lip_m + inside / 2, thickness + spec.gap_m / 2],
-                 flare_centre, curl_centre]
     # The front sheet leans down from the opening to the closed edge; its flare turns up, the
     # lip's edge curls down, so an edge that meets either is turned aside rather than stopped.
-    orientations = [[0, 0, 0, 1], pybullet.getQuaternionFromEuler([-opening_angle, 0, 0]),
-                    pybullet.getQuaternionFromEuler([-spec.flare_rad, 0, 0]),
-                    pybullet.getQuaternionFromEuler([spec.flare_rad, 0, 0])]
-    collision = pybullet.createCollisionShapeArray(
-        [pybullet.GEOM_BOX] * 4, halfExtents=halves, collisionFramePositions=positions,
-        collisionFrameOrientations=orientations, physicsClientId=client)
-    visual = pybullet.createVisualShapeArray(
-        [pybullet.GEOM_BOX] * 4, halfExtents=halves, visualFramePositions=positions,
-        visualFrameOrientations=orientations, rgbaColors=[spec.rgba] * 4, physicsClientId=client)
-    body = pybullet.createMultiBody(spec.mass_kg, collision, visual, position, orientation_xyzw,
-                                    physicsClientId=client)
-    return _finish(client, body, spec.friction)
+    pieces = [
+        box((spec.width_m / 2, spec.length_m / 2, thickness / 2), (0, spec.length_m / 2, 0), rgba=spec.rgba),
+        box((spec.width_m / 2, inside / 2 / math.cos(opening_angle), thickness / 2),
+            (0, spec.lip_m + inside / 2, thickness + spec.gap_m / 2),
+            pybullet.getQuaternionFromEuler([-opening_angle, 0, 0]), spec.rgba),
+        box((spec.width_m / 2, spec.flare_m / 2, thickness / 2),
+            (0, spec.lip_m - math.cos(spec.flare_rad) * spec.flare_m / 2,
+             thickness + spec.gap_m + math.sin(spec.flare_rad) * spec.flare_m / 2),
+            pybullet.getQuaternionFromEuler([-spec.flare_rad, 0, 0]), spec.rgba),
+        box((spec.width_m / 2, curl / 2, thickness / 2),
+            (0, -math.cos(spec.flare_rad) * curl / 2, -math.sin(spec.flare_rad) * curl / 2),
+            pybullet.getQuaternionFromEuler([spec.flare_rad, 0, 0]), spec.rgba),
+    ]
+    return add_compound(client, pieces, pieces, spec.mass_kg, position, orientation_xyzw, spec.friction)
