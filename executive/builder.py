@@ -13,9 +13,9 @@ import py_trees
 
 from executive.behaviours import AccompanyCheck, HierarchyCheck, Look, RecoveryAction, SkillAction
 from executive.context import RunContext
-from executive.decorators import PolicyLoop
+from executive.decorators import GroupRetry, PolicyLoop
 from executive.registry import NODE_TYPES
-from executive.specs import StepSpec, TaskSpec, TreeNodeSpec
+from executive.specs import GroupSpec, StepSpec, TaskSpec, TreeNodeSpec
 
 
 def _sequence(spec, step, context, children):
@@ -56,9 +56,23 @@ def build_node(spec: TreeNodeSpec, step: StepSpec, context: RunContext) -> py_tr
     return BUILDERS[spec.kind](spec, step, context, children)
 
 
+def build_items(items, context: RunContext) -> list[py_trees.behaviour.Behaviour]:
+    """Steps become their operation's tree; a group, a GroupRetry around their sequence."""
+    built = []
+    for item in items:
+        if isinstance(item, GroupSpec):
+            sequence = py_trees.composites.Sequence(name=f"{item.id}: steps", memory=True,
+                                                    children=build_items(item.items, context))
+            built.append(GroupRetry(f"{item.id} (redo from the first step, up to {item.max_attempts}x)",
+                                    sequence, item, context))
+        else:
+            built.append(build_node(item.template.tree, item, context))
+    return built
+
+
 def build_tree(task: TaskSpec, context: RunContext) -> py_trees.behaviour.Behaviour:
-    steps = [build_node(step.template.tree, step, context) for step in task.steps]
-    return py_trees.composites.Sequence(name=task.name, memory=True, children=steps)
+    return py_trees.composites.Sequence(name=task.name, memory=True,
+                                        children=build_items(task.items or task.steps, context))
 
 
 def preorder(root: py_trees.behaviour.Behaviour) -> list[py_trees.behaviour.Behaviour]:

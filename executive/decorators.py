@@ -4,7 +4,8 @@ py_trees' own Retry cannot change parameters between attempts and its Timeout re
 clock, so these are written here, timed in simulated seconds.
 
 Lifecycle: ``initialise`` (the loop starts) sets Θ ← Θ0, ε ← ε0, attempt ← 1 and an empty
-record of attempts on the step's blackboard. Each tick the child runs (recovery, skill, check); ``update`` then looks at it:
+record of attempts on the step's blackboard (restarted by an enclosing group, it keeps the Θ
+and ε it had learnt, and the record). Each tick the child runs (recovery, skill, check); ``update`` then looks at it:
 
 * RUNNING: RUNNING.
 * SUCCESS: the check saw the goal; the attempt is recorded and the loop SUCCEEDS.
@@ -23,7 +24,7 @@ from py_trees.common import Status
 from executive.behaviours import step_blackboard
 from executive.context import RunContext
 from executive.policy import alg1_update, alg2_update
-from executive.specs import StepSpec
+from executive.specs import GroupSpec, StepSpec
 
 
 class PolicyLoop(py_trees.decorators.Decorator):
@@ -39,18 +40,22 @@ class PolicyLoop(py_trees.decorators.Decorator):
             self, step, writes=("theta", "epsilon", "attempt", "relation", "delta_m", "delta_norm_m",
                                 "attempts"))
         self._started_s = 0.0
+        self._learnt: tuple[np.ndarray, float] | None = None
 
     @property
     def max_attempts(self) -> int:
         return int(self.step.params["max_attempts"]) if self.context.recovery else 1
 
     def initialise(self) -> None:
+        """Θ ← Θ0 and ε ← ε0 the first time; a loop restarted by an enclosing group goes on
+        from the Θ and ε it had learnt."""
         params = self.step.params
-        self.blackboard.theta = np.atleast_1d(np.asarray(params["theta0"], float))
-        self.blackboard.epsilon = float(params.get("epsilon0", 0.0))
+        if self._learnt is None:
+            self._learnt = (np.atleast_1d(np.asarray(params["theta0"], float)), float(params.get("epsilon0", 0.0)))
+            self.blackboard.attempts = []
+        self.blackboard.theta, self.blackboard.epsilon = self._learnt
         self.blackboard.attempt = 1
         self._clear_observation()
-        self.blackboard.attempts = []
         self._started_s = self.context.now_s()
 
     def update(self) -> Status:
@@ -64,13 +69,17 @@ class PolicyLoop(py_trees.decorators.Decorator):
                   "delta_m": None if bb.delta_m is None else np.asarray(bb.delta_m).tolist(),
                   "time_s": self.context.now_s()}
         if status is Status.SUCCESS:
+            self._learnt = (bb.theta, bb.epsilon)
             return self._end(record, "goal reached", Status.SUCCESS)
+        # A miss updates Θ even when the loop gives up: a group that restarts it goes on from there.
+        theta, epsilon = self._update(bb.theta, bb.epsilon)
+        self._learnt = (theta, epsilon)
+        record.update(theta_next=theta.tolist(), epsilon_next=epsilon)
         if bb.attempt >= self.max_attempts:
             return self._end(record, f"no attempts left ({self.max_attempts})", Status.FAILURE)
         if self.context.now_s() - self._started_s >= self.step.params["timeout_s"]:
             return self._end(record, f"timed out after {self.step.params['timeout_s']} s", Status.FAILURE)
-        theta, epsilon = self._update(bb.theta, bb.epsilon)
-        record.update(outcome="retry", theta_next=theta.tolist(), epsilon_next=epsilon)
+        record.update(outcome="retry")
         self._log(record)
         bb.theta, bb.epsilon, bb.attempt = theta, epsilon, bb.attempt + 1
         self._clear_observation()
@@ -105,3 +114,33 @@ class PolicyLoop(py_trees.decorators.Decorator):
         self.blackboard.relation = None
         self.blackboard.delta_m = None
         self.blackboard.delta_norm_m = None
+
+
+class GroupRetry(py_trees.decorators.Decorator):
+    """Redoes a group of steps from its first when one of them fails, at most
+    ``group.max_attempts`` times (once without recovery): the paper's "restart from Op.5" when
+    the egg falls off the lifted spatula. The policy loops inside keep what they learnt."""
+
+    def __init__(self, name: str, child: py_trees.behaviour.Behaviour, group: GroupSpec,
+                 context: RunContext) -> None:
+        super().__init__(name=name, child=child)
+        self.group, self.context = group, context
+        self.attempt = 1
+
+    def initialise(self) -> None:
+        self.attempt = 1
+
+    def update(self) -> Status:
+        status = self.decorated.status
+        if status is not Status.FAILURE:
+            return status
+        limit = self.group.max_attempts if self.context.recovery else 1
+        if self.attempt >= limit:
+            self.feedback_message = f"failed {self.attempt} time(s); no attempts left"
+            return Status.FAILURE
+        self.context.events.append({"event": "group", "group": self.group.id, "attempt": self.attempt,
+                                    "outcome": "restart", "time_s": self.context.now_s()})
+        self.attempt += 1
+        self.decorated.stop(Status.INVALID)
+        self.feedback_message = f"restarting, attempt {self.attempt} of {limit}"
+        return Status.RUNNING

@@ -15,7 +15,7 @@ from py_trees.common import Status
 from executive.log import LOG_FORMAT, read_log
 
 _COMPOSITES = {"Sequence"}
-_DECORATORS = {"PolicyLoop"}
+_DECORATORS = {"PolicyLoop", "GroupRetry"}
 
 
 class _Leaf(py_trees.behaviour.Behaviour):

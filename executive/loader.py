@@ -12,8 +12,8 @@ from typing import Any
 
 from executive.errors import TaskFileError, choices_hint
 from executive.registry import ALGORITHM_PARAMS, NODE_TYPES
-from executive.specs import (OP_FORMAT, TASK_FORMAT, CheckSpec, DeltaSpec, OpTemplate, ParamSpec,
-                             Source, StepSpec, TaskSpec, TreeNodeSpec)
+from executive.specs import (OP_FORMAT, TASK_FORMAT, CheckSpec, DeltaSpec, GroupSpec, OpTemplate,
+                             ParamSpec, Source, StepSpec, TaskSpec, TreeNodeSpec)
 from executive.yaml_source import Located, load_located
 from perception.hierarchy import Relation
 from sims.scenes import SCENES
@@ -204,28 +204,57 @@ def _load_task(path: Path, templates: dict[str, OpTemplate], stack: tuple[Path, 
         else PERCEPTION_MODES[0]
     max_ticks = _number(root["max_ticks"], "max_ticks", 1, 10_000_000, integer=True) \
         if "max_ticks" in root else 60_000
-    steps_node = root["steps"]
-    if not isinstance(steps_node.value, list) or not steps_node.value:
-        raise steps_node.error("steps must be a non-empty list")
-    steps: list[StepSpec] = []
     includes: list[str] = []
-    for item in steps_node.value:
-        if isinstance(item.value, dict) and "include" in item.value:
-            included = _include(item, path, scene_name, templates, stack + (path.resolve(),))
-            steps.extend(included.steps)
-            includes.append(included.source.path)
-        else:
-            steps.append(_step(item, templates, scene))
-    seen: dict[str, StepSpec] = {}
-    for step in steps:
-        if step.id in seen:
-            raise TaskFileError(step.source.path, step.source.line, step.source.column,
-                                f"step id {step.id!r} is already used at {seen[step.id].source}")
-        seen[step.id] = step
+    items = _items(root["steps"], path, scene_name, scene, templates, stack, includes)
+    steps = _flatten(items)
+    seen: dict[str, Source] = {}
+    for item in _all_items(items):
+        if item.id in seen:
+            raise TaskFileError(item.source.path, item.source.line, item.source.column,
+                                f"step id {item.id!r} is already used at {seen[item.id]}")
+        seen[item.id] = item.source
     return TaskSpec(name=_string(root["task"], "task"), scene=scene_name, perception=perception,
                     success_truth=_choice(root["success"], "success (ground truth)", scene.truths),
                     max_ticks=int(max_ticks), steps=tuple(steps), source=_source(node),
-                    includes=tuple(includes))
+                    includes=tuple(includes), items=tuple(items))
+
+
+def _items(node: Located, path: Path, scene_name: str, scene, templates, stack: tuple[Path, ...],
+           includes: list[str]) -> list[StepSpec | GroupSpec]:
+    """A list of steps, groups and includes (spliced in)."""
+    if not isinstance(node.value, list) or not node.value:
+        raise node.error("steps must be a non-empty list")
+    items: list[StepSpec | GroupSpec] = []
+    for item in node.value:
+        if isinstance(item.value, dict) and "include" in item.value:
+            included = _include(item, path, scene_name, templates, stack + (path.resolve(),))
+            items.extend(included.items)
+            includes.append(included.source.path)
+        elif isinstance(item.value, dict) and "group" in item.value:
+            group = _mapping(_mapping(item, "a group item", ("group",))["group"], "a group",
+                             ("id", "steps"), ("max_attempts",))
+            attempts = _number(group["max_attempts"], "max_attempts", 1, 50, integer=True) \
+                if "max_attempts" in group else 1
+            items.append(GroupSpec(id=_string(group["id"], "id"), max_attempts=int(attempts),
+                                   items=tuple(_items(group["steps"], path, scene_name, scene, templates,
+                                                      stack, includes)),
+                                   source=_source(item)))
+        else:
+            items.append(_step(item, templates, scene))
+    return items
+
+
+def _all_items(items) -> list:
+    found = []
+    for item in items:
+        found.append(item)
+        if isinstance(item, GroupSpec):
+            found.extend(_all_items(item.items))
+    return found
+
+
+def _flatten(items) -> list[StepSpec]:
+    return [item for item in _all_items(items) if isinstance(item, StepSpec)]
 
 
 def _include(item: Located, path: Path, scene_name: str, templates, stack: tuple[Path, ...]) -> TaskSpec:

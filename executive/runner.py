@@ -115,7 +115,7 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
                         truth = scene.station.true_relation(object_a, object_b, links_a=links_a, links_b=links_b)
                         event["ground_truth"] = {"relation": None if truth is None else truth.value}
                     checks.append(event)
-                else:
+                elif event["event"] == "attempt":
                     attempts.append(event)
             if options.log_ticks:
                 log.write({"type": "tick", "tick": tick, "time_s": scene.station.time_s,

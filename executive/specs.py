@@ -104,7 +104,21 @@ class StepSpec:
 
 
 @dataclass(frozen=True)
+class GroupSpec:
+    """Steps redone together, from the first, when one of them fails: the paper's "restart from
+    Op.5" when the egg falls while lifted. max_attempts bounds the restarts."""
+
+    id: str
+    max_attempts: int
+    items: tuple["StepSpec | GroupSpec", ...]
+    source: Source
+
+
+@dataclass(frozen=True)
 class TaskSpec:
+    """steps: every operation instance in order (groups flattened); items: the same as written,
+    steps and groups, which is what the tree is built from."""
+
     name: str
     scene: str
     perception: str
@@ -113,3 +127,4 @@ class TaskSpec:
     steps: tuple[StepSpec, ...]
     source: Source
     includes: tuple[str, ...] = field(default=())
+    items: tuple[StepSpec | GroupSpec, ...] = field(default=())

@@ -135,3 +135,35 @@ def test_a_failed_skill_repeats_with_the_same_theta():
     loop = PolicyLoop("loop", ScriptedAttempt(step, script), step, context, "alg1")
     assert tick_until_done(loop, context)[-1] is Status.SUCCESS
     assert loop.attempts[0]["theta_next"] == [0.2]
+
+
+def test_group_redoes_its_steps_and_their_loops_keep_what_they_learnt():
+    from executive.decorators import GroupRetry
+    from executive.specs import GroupSpec
+
+    step = make_step("scoop", theta0=0.0, eta=1.0, max_attempts=2)
+    context = RunContext(scene=FakeScene(), eye=None)
+    script = [(Relation.INDEPENDENT, [0.05], Status.FAILURE), (Relation.INDEPENDENT, [0.02], Status.FAILURE),
+              (Relation.ONE_WAY_DOWN, [0.0], Status.SUCCESS)]
+    loop = PolicyLoop("loop", ScriptedAttempt(step, script), step, context, "alg1")
+    group = GroupRetry("group", py_trees.composites.Sequence("steps", memory=True, children=[loop]),
+                       GroupSpec(id="serve", max_attempts=2, items=(step,), source=Source("t", 1, 1)), context)
+    statuses = tick_until_done(group, context)
+    assert statuses[-1] is Status.SUCCESS
+    thetas = [record["theta"] for record in loop.attempts]
+    assert thetas == [[0.0], [-0.05], [-0.07]]  # the restart went on from Θ = −0.07
+    assert group.attempt == 2
+
+
+def test_group_without_recovery_does_not_restart():
+    from executive.decorators import GroupRetry
+    from executive.specs import GroupSpec
+
+    step = make_step("scoop", max_attempts=2)
+    context = RunContext(scene=FakeScene(), eye=None, recovery=False)
+    script = [(Relation.INDEPENDENT, [0.05], Status.FAILURE)] * 4
+    loop = PolicyLoop("loop", ScriptedAttempt(step, script), step, context, "alg1")
+    group = GroupRetry("group", py_trees.composites.Sequence("steps", memory=True, children=[loop]),
+                       GroupSpec(id="serve", max_attempts=3, items=(step,), source=Source("t", 1, 1)), context)
+    assert tick_until_done(group, context)[-1] is Status.FAILURE
+    assert group.attempt == 1 and len(loop.attempts) == 1

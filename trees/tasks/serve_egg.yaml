@@ -4,27 +4,31 @@ format: contact-executive/task/1
 task: serve_egg
 scene: egg_spatula
 success: egg_on_dish          # ground truth that judges the run (evaluation only)
-max_ticks: 20000
+max_ticks: 30000
 steps:
-  - op: scoop                 # Op.5: spatula A under egg B, B on pan C
-    id: scoop
-    bind: {A: spatula.blade, B: egg, C: pan}
-    skill: scoop              # Θ: the blade's aim short of the egg's nominal place [m] along x
-    recovery: shake_pan       # before every retry: the egg slides back towards the centre
-    delta: {plane_z_m: 0.004, components: [x]}
-    params: {theta0: 0.0, eta: 1.0, delta0_m: 0.02, max_attempts: 5}
-  - op: lift                  # Op.4: the egg moves with the spatula
-    id: lift
-    bind: {A: spatula.blade, B: egg, C: pan}
-    skill: lift
-    delta: {plane_z_m: 0.004}
-    params: {theta0: 0.08, delta0_m: 0.03, max_attempts: 1}
-  - op: place                 # Op.3: egg B over dish C
-    id: place
-    bind: {A: spatula.blade, B: egg, C: dish}
-    skill: place_on_dish
-    delta: {plane_z_m: 0.006, components: [y]}
-    params: {theta0: 0.0, delta0_m: 0.06, max_attempts: 1}
+  - group:                    # if the egg falls while lifted or carried, restart from Op.5
+      id: serve
+      max_attempts: 3
+      steps:
+        - op: scoop           # Op.5: spatula A under egg B, B on pan C
+          id: scoop
+          bind: {A: spatula.blade, B: egg, C: pan}
+          skill: scoop        # Θ: the blade's aim short of the egg's nominal place [m] along x
+          recovery: shake_pan # before every retry: the egg slides back towards the centre
+          delta: {plane_z_m: 0.004, components: [x]}
+          params: {theta0: 0.0, eta: 1.0, delta0_m: 0.02, max_attempts: 5}
+        - op: lift            # Op.4: the egg moves with the spatula
+          id: lift
+          bind: {A: spatula.blade, B: egg, C: pan}
+          skill: lift
+          delta: {plane_z_m: 0.004}
+          params: {theta0: 0.08, delta0_m: 0.03, max_attempts: 1}
+        - op: place           # Op.3: egg B over dish C
+          id: place
+          bind: {A: spatula.blade, B: egg, C: dish}
+          skill: place_on_dish
+          delta: {plane_z_m: 0.006, components: [y]}
+          params: {theta0: 0.0, delta0_m: 0.06, max_attempts: 1}
   - op: withdraw              # Op.6: spatula A and egg B apart
     id: withdraw
     bind: {A: spatula.blade, B: egg, C: dish}
