@@ -65,6 +65,8 @@ MALFORMED = {
     "tab_indent": (HEADER + "\t- op: scoop\n", 6, 1, "YAML syntax"),
     "not_a_number": (HEADER + GOOD_STEP + "    params: {eta: .nan}\n", 9, 19, "must be a finite number"),
     "self_alias": (HEADER.replace("steps:\n", "steps: &loop [*loop]\n"), 1, 1, "alias refers to itself"),
+    "group_without_steps": (HEADER + "  - group: {id: g}\n", 6, 12, "a group is missing 'steps'"),
+    "group_bad_attempts": (HEADER + "  - group: {id: g, max_attempts: 0, steps: []}\n", 6, 34, "out of range [1, 50]"),
     "python_tag": (HEADER + "  - !!python/object:os.system {}\n", 6, 5, "tags and dates are not allowed"),
 }
 
@@ -80,6 +82,17 @@ def test_malformed_task_names_line_column_and_choices(tmp_path, name):
     assert (error.line, error.column) == (line, column), str(error)
     assert message in error.message
     assert str(error).startswith(f"{path}:{line}:{column}: ")
+
+
+def test_group_nests_its_steps_and_keeps_them_in_order(tmp_path):
+    path = tmp_path / "grouped.yaml"
+    path.write_text(HEADER + "  - group:\n      id: serve\n      max_attempts: 3\n      steps:\n"
+                    + GOOD_STEP.replace("\n  ", "\n        ").replace("  - op", "        - op", 1)
+                    + GOOD_STEP.replace("op: scoop", "op: lift").replace("skill: scoop", "skill: lift"))
+    task = load_task(path)
+    assert [step.id for step in task.steps] == ["scoop", "lift"]
+    group = task.items[0]
+    assert group.id == "serve" and group.max_attempts == 3 and [s.id for s in group.items] == ["scoop"]
 
 
 def test_missing_task_file(tmp_path):
