@@ -15,13 +15,15 @@ import numpy as np
 
 from executive.specs import DeltaSpec
 from executive.tracking import RegionTracking
-from perception.hierarchy import HierarchyResult, ObjectView, PixelLabel, Relation, estimate_hierarchy
+from perception.hierarchy import (HierarchyParams, HierarchyResult, ObjectView, PixelLabel, Relation,
+                                  estimate_hierarchy)
 from perception.misalignment import Plane, misalignment_m, region_centroid_px, pixel_to_plane_world
 from perception.overlay import check_picture, write_png
 from sims.camera import Frame
 
 _AXES = {"x": 0, "y": 1}
 PERCEPTION_PERIOD_S = 0.2  # tracked regions are updated from a frame this often
+ORACLE_HIERARCHY = HierarchyParams(boundary_margin_px=1)
 
 
 @dataclass(frozen=True)
@@ -48,6 +50,8 @@ class Eye:
         self.tracking = tracking
         self.pairs = pairs
         self.mode = "tracked" if tracking is not None else "oracle"
+        # Rendered regions are exact to a pixel; tracked ones are trusted to the default 2 px.
+        self.params = HierarchyParams() if tracking is not None else ORACLE_HIERARCHY
         self.frames_taken = 0
         self.pinhole = station.spec.camera.pinhole()
         self._hidden: dict[str, np.ndarray] = {}
@@ -77,7 +81,7 @@ class Eye:
             view_a, view_b = self.view(region_a), self.view(region_b)
             if not view_a.mask.any() or not view_b.mask.any():
                 continue
-            labels = estimate_hierarchy(image, view_a, view_b).label_image(image.shape[:2])
+            labels = estimate_hierarchy(image, view_a, view_b, self.params).label_image(image.shape[:2])
             covered = labels == PixelLabel.NEITHER
             for region, covering in ((region_a, PixelLabel.VOTE_B), (region_b, PixelLabel.VOTE_A)):
                 mask = covered | (labels == covering)
@@ -92,7 +96,7 @@ class Eye:
             hidden = region_a if not view_a.mask.any() else region_b
             return Observation(Relation.INDEPENDENT, None, np.zeros(len(delta.components)), None,
                                self._save(frame, None, None, None, f"{label}: {hidden} not in view"))
-        result = estimate_hierarchy(frame.rgb, view_a, view_b)
+        result = estimate_hierarchy(frame.rgb, view_a, view_b, self.params)
         delta_m, delta_norm = self._delta(view_a, view_b, delta)
         # OpenCV's fonts have no Greek: |d| is |δ|.
         title = f"{label}  |d| {'-' if delta_norm is None else f'{delta_norm * 1e3:.0f} mm'}"
