@@ -33,7 +33,7 @@ class RunOptions:
     """seed: picks the scene's parameters; out_dir: where the log and frames go; gui: open the
     PyBullet window; recovery: False gives one attempt per operation (the open-loop baseline);
     save_frames: write a picture of every check; log_ticks: write a line per tick (the outcome
-    line is always written)."""
+    line is always written); scene_params: the scene's parameters, when not drawn from the seed."""
 
     seed: int = 0
     out_dir: Path = Path("runs/run")
@@ -41,6 +41,7 @@ class RunOptions:
     recovery: bool = True
     save_frames: bool = True
     log_ticks: bool = True
+    scene_params: object | None = None  # instead of drawing them from the seed (e.g. one folder, many trials)
 
 
 @dataclass(frozen=True)
@@ -77,7 +78,9 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
     frames_dir = out_dir / "frames" if options.save_frames else None
     log = TreeLog(out_dir / "tree.jsonl")  # first: a folder that cannot be written fails before the simulator starts
     try:
-        scene = entry.build(entry.sample_params(np.random.default_rng(options.seed)), gui=options.gui)
+        params = options.scene_params if options.scene_params is not None else \
+            entry.sample_params(np.random.default_rng(options.seed))
+        scene = entry.build(params, gui=options.gui)
     except BaseException:
         log.close()
         raise

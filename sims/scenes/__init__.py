@@ -36,7 +36,7 @@ SCENES: dict[str, SceneEntry] = {
                    egg_spatula.EggSpatulaScene.skill_names, ("spatula", "egg", "pan", "dish"), ("scoop", 0.0),
                    {"spatula": ("spatula", None), "spatula.blade": ("spatula", (-1,)),
                     "egg": ("egg", None), "pan": ("pan", None), "dish": ("dish", None)},
-                   ("egg_on_spatula", "egg_on_dish"), deformable=("egg",)),
+                   ("egg_on_spatula", "egg_on_dish", "egg_dropped"), deformable=("egg",)),
         SceneEntry("file_folder", "put a file into a folder held in the other hand (Op.7)",
                    insertion.sample_params, insertion.FileFolderScene,
                    insertion.FileFolderScene.skill_names, ("file", "folder"), ("insert", -6.0),

@@ -208,13 +208,19 @@ class EggSpatulaScene:
 
     # --- ground truth (evaluation only) -------------------------------------------------------
     def ground_truth(self) -> dict[str, bool]:
-        return {"egg_on_spatula": bool(self.egg_on_spatula()), "egg_on_dish": bool(self.egg_on_dish())}
+        return {"egg_on_spatula": bool(self.egg_on_spatula()), "egg_on_dish": bool(self.egg_on_dish()),
+                "egg_dropped": bool(self.egg_dropped())}
 
     def egg_on_spatula(self) -> bool:
         station = self.station
         egg_z = station.pose("egg")[0][2]
         return station.in_contact("egg", "spatula") and not station.in_contact("egg", "pan") \
             and egg_z > self._pan_surface_z() + 0.02
+
+    def egg_dropped(self) -> bool:
+        """The egg left pan, spatula and dish: it lies on the table (the paper's "failed to
+        manipulate the egg and slipped it out of the pan")."""
+        return self.station.in_contact("egg", "table") or self.station.pose("egg")[0][2] < -0.01
 
     def egg_on_dish(self) -> bool:
         station = self.station

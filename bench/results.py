@@ -1,0 +1,133 @@
+"""Regenerates docs/RESULTS.md: the paper's experiments in simulation, beside the paper's numbers.
+
+    python bench/results.py [--workers 2] [--folders 20] [--trials-per-folder 5] [--egg-seeds 50]
+
+Table I (states over bend angles per folder), Experiment 1 (file into folder: each folder
+individual kept for several trials, Alg. 2 from Θ0 = −6°), Experiment 2 (serve the egg, open loop
+and with recovery). Success is the simulator's ground truth; S is the camera's. The last line
+printed is JSON.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from multiprocessing import get_context
+from pathlib import Path
+
+import numpy as np
+import py_trees
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import folder_table  # noqa: E402  (a sibling bench script)
+
+from executive.bench import run_trial  # noqa: E402
+from executive.loader import load_task  # noqa: E402
+from executive.runner import RunOptions, run_task  # noqa: E402
+from sims.scenes.insertion import sample_params as sample_insertion  # noqa: E402
+
+ROOT = Path(__file__).resolve().parent.parent
+FOLDER_TASK = ROOT / "trees" / "tasks" / "file_into_folder.yaml"
+EGG_TASK = ROOT / "trees" / "tasks" / "serve_egg.yaml"
+
+
+def folder_trial(job: tuple[int, int]) -> dict:
+    folder, trial = job
+    params = sample_insertion(np.random.default_rng(10_000 + 100 * folder + trial),
+                              folder_table.folder_individual(folder))
+    py_trees.blackboard.Blackboard.clear()
+    result = run_task(load_task(FOLDER_TASK), RunOptions(seed=trial, out_dir=Path("runs/results/folder"),
+                                                         save_frames=False, log_ticks=False, scene_params=params))
+    checks = [(c["relation"], (c.get("ground_truth") or {}).get("relation")) for c in result.checks]
+    return {"folder": folder, "trial": trial, "success": result.success_ground_truth,
+            "motions": sum(1 for a in result.attempts), "checks": checks}
+
+
+def agreement(checks: list[tuple[str, str | None]]) -> tuple[int, int]:
+    judged = [(s, t) for s, t in checks if t is not None]
+    return sum(s == t for s, t in judged), len(judged)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--folders", type=int, default=20)
+    parser.add_argument("--trials-per-folder", type=int, default=5)
+    parser.add_argument("--egg-seeds", type=int, default=50)
+    parser.add_argument("--out", type=Path, default=ROOT / "docs" / "RESULTS.md")
+    args = parser.parse_args()
+    pool = get_context("spawn").Pool(args.workers)
+    with pool:
+        table_jobs = [(i, a) for i in range(args.folders) for a in folder_table.ANGLES_DEG]
+        states = pool.map(folder_table.insert_once, table_jobs)
+        folder_runs = pool.map(folder_trial, [(i, t) for i in range(args.folders)
+                                              for t in range(args.trials_per_folder)])
+        egg = {mode: pool.map(run_trial, [(str(EGG_TASK), seed, mode == "recovery", "runs/results/egg", None)
+                                          for seed in range(args.egg_seeds)])
+               for mode in ("open loop", "recovery")}
+    width = len(folder_table.ANGLES_DEG)
+    rows = {i: "".join(states[i * width:(i + 1) * width]) for i in range(args.folders)}
+
+    exp1_successes = [r for r in folder_runs if r["success"]]
+    exp1_agree, exp1_checks = agreement([c for r in folder_runs for c in r["checks"]])
+    exp1 = {"trials": len(folder_runs), "success_rate": len(exp1_successes) / len(folder_runs),
+            "mean_motions": float(np.mean([r["motions"] for r in exp1_successes])) if exp1_successes else None,
+            "agreement": (exp1_agree, exp1_checks)}
+    exp2 = {}
+    for mode, records in egg.items():
+        won = [r for r in records if r["success"]]
+        lost = [r for r in records if not r["success"]]
+        pairs = lambda rs: [(c["relation"], c["true_relation"]) for r in rs for c in r["checks"]]  # noqa: E731
+        exp2[mode] = {"trials": len(records), "success_rate": len(won) / len(records),
+                      "not_dropped_rate": sum(not r.get("ground_truth", {}).get("egg_dropped", False)
+                                              for r in records) / len(records),
+                      "agreement_on_successes": agreement(pairs(won)),
+                      "agreement_on_failures": agreement(pairs(lost)),
+                      "failures": sorted({r["reason"][:80] for r in lost})}
+    args.out.write_text(markdown(rows, exp1, exp2, args))
+    print(args.out.read_text())
+    print(json.dumps({"bench": "results", "table_i": rows, "experiment_1": exp1, "experiment_2": exp2}))
+
+
+def markdown(rows: dict, exp1: dict, exp2: dict, args) -> str:
+    table = folder_table.markdown(rows).split("\n", 4)[4]  # the table without its title and preamble
+    a1, n1 = exp1["agreement"]
+    open_loop, recovery = exp2["open loop"], exp2["recovery"]
+
+    def share(pair):
+        agreed, judged = pair
+        return f"{agreed}/{judged}" if judged else "-"
+
+    lines = [
+        "# Results, in simulation, beside the paper", "",
+        "Regenerate with `python bench/results.py` (about ten minutes on two cores). Success is the "
+        "simulator's ground truth; S, the state each check acts on, is the camera's (rendered "
+        "regions, the estimator on the frame).", "",
+        "## Table I: states over bend angles", "",
+        "u = file over the folder, s = inside (the goal), d = file under the folder, i = stopped at "
+        "the edge; one insertion per cell.", "", table, "",
+        "## Experiment 1: file into folder (Op.7, Alg. 2, Θ0 = −6°, ε0 = 3°, η_ε = 0.5)", "",
+        "| | paper | here |", "|---|---|---|",
+        f"| trials | 10 (2 folders × 5) | {exp1['trials']} ({args.folders} folders × {args.trials_per_folder}) |",
+        f"| success | 100 % | {exp1['success_rate']:.0%} |",
+        f"| mean motions to success | 1.5 | {exp1['mean_motions']:.2f} |",
+        f"| states estimated right | 67/67 | {a1}/{n1} |", "",
+        "## Experiment 2: serve the egg (Op.5, 4, 3, 6)", "",
+        "| | paper | here |", "|---|---|---|",
+        f"| open loop (`--no-recovery`), success | 4/14 (29 %) | {open_loop['success_rate']:.0%} of {open_loop['trials']} |",
+        f"| with recovery, success | 6/10 (60 %) | {recovery['success_rate']:.0%} of {recovery['trials']} |",
+        f"| with recovery, egg not dropped | 9/10 (90 %) | {recovery['not_dropped_rate']:.0%} |",
+        f"| estimator on successful manipulations | 10/10 | {share(open_loop['agreement_on_successes'])} open loop, "
+        f"{share(recovery['agreement_on_successes'])} with recovery |",
+        f"| estimator on failed manipulations | 32/34 | {share(open_loop['agreement_on_failures'])} open loop, "
+        f"{share(recovery['agreement_on_failures'])} with recovery |", "",
+        "Where it does worse, and why: the failures with recovery were " +
+        ("; ".join(recovery["failures"]) if recovery["failures"] else "none") + ".", "",
+        "Not here yet: plots (success against attempts, Θ over attempts, a confusion matrix), and the "
+        "same with tracked regions (`--perception tracked`).", ""]
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":
+    main()
