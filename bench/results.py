@@ -72,6 +72,8 @@ def main() -> None:
     exp1_successes = [r for r in folder_runs if r["success"]]
     exp1_agree, exp1_checks = agreement([c for r in folder_runs for c in r["checks"]])
     exp1 = {"trials": len(folder_runs), "success_rate": len(exp1_successes) / len(folder_runs),
+            "failures": [f"folder {r['folder'] + 1}, trial {r['trial'] + 1}: {r['motions']} motions, "
+                         f"states {[s for s, _ in r['checks']]}" for r in folder_runs if not r["success"]],
             "mean_motions": float(np.mean([r["motions"] for r in exp1_successes])) if exp1_successes else None,
             "agreement": (exp1_agree, exp1_checks)}
     exp2 = {}
@@ -84,7 +86,7 @@ def main() -> None:
                                               for r in records) / len(records),
                       "agreement_on_successes": agreement(pairs(won)),
                       "agreement_on_failures": agreement(pairs(lost)),
-                      "failures": sorted({r["reason"][:80] for r in lost})}
+                      "failures": [f"seed {r['seed']}: {r['status']}, {r['reason']}" for r in lost]}
     args.out.write_text(markdown(rows, exp1, exp2, args))
     print(args.out.read_text())
     print(json.dumps({"bench": "results", "table_i": rows, "experiment_1": exp1, "experiment_2": exp2}))
@@ -113,6 +115,8 @@ def markdown(rows: dict, exp1: dict, exp2: dict, args) -> str:
         f"| success | 100 % | {exp1['success_rate']:.0%} |",
         f"| mean motions to success | 1.5 | {exp1['mean_motions']:.2f} |",
         f"| states estimated right | 67/67 | {a1}/{n1} |", "",
+        "Failed trials (Alg. 2 ran out of attempts, or the tree stopped on a state the ground truth "
+        "did not share):", "", *[f"- {line}" for line in exp1["failures"]] or ["- none"], "",
         "## Experiment 2: serve the egg (Op.5, 4, 3, 6)", "",
         "| | paper | here |", "|---|---|---|",
         f"| open loop (`--no-recovery`), success | 4/14 (29 %) | {open_loop['success_rate']:.0%} of {open_loop['trials']} |",
@@ -122,8 +126,8 @@ def markdown(rows: dict, exp1: dict, exp2: dict, args) -> str:
         f"{share(recovery['agreement_on_successes'])} with recovery |",
         f"| estimator on failed manipulations | 32/34 | {share(open_loop['agreement_on_failures'])} open loop, "
         f"{share(recovery['agreement_on_failures'])} with recovery |", "",
-        "Where it does worse, and why: the failures with recovery were " +
-        ("; ".join(recovery["failures"]) if recovery["failures"] else "none") + ".", "",
+        "Failed trials with recovery, the tree's last word on each:", "",
+        *[f"- {line}" for line in recovery["failures"]] or ["- none"], "",
         "Not here yet: plots (success against attempts, Θ over attempts, a confusion matrix), and the "
         "same with tracked regions (`--perception tracked`).", ""]
     return "\n".join(lines)
