@@ -116,7 +116,7 @@ def markdown(rows: dict, exp1: dict, exp2: dict, args) -> str:
         f"| mean motions to success | 1.5 | {exp1['mean_motions']:.2f} |",
         f"| states estimated right | 67/67 | {a1}/{n1} |", "",
         "Failed trials (Alg. 2 ran out of attempts, or the tree stopped on a state the ground truth "
-        "did not share):", "", *[f"- {line}" for line in exp1["failures"]] or ["- none"], "",
+        "did not share):", "", *([f"- {line}" for line in exp1["failures"]] or ["- none"]), "",
         "## Experiment 2: serve the egg (Op.5, 4, 3, 6)", "",
         "| | paper | here |", "|---|---|---|",
         f"| open loop (`--no-recovery`), success | 4/14 (29 %) | {open_loop['success_rate']:.0%} of {open_loop['trials']} |",
@@ -127,7 +127,7 @@ def markdown(rows: dict, exp1: dict, exp2: dict, args) -> str:
         f"| estimator on failed manipulations | 32/34 | {share(open_loop['agreement_on_failures'])} open loop, "
         f"{share(recovery['agreement_on_failures'])} with recovery |", "",
         "Failed trials with recovery, the tree's last word on each:", "",
-        *[f"- {line}" for line in recovery["failures"]] or ["- none"], "",
+        *([f"- {line}" for line in recovery["failures"]] or ["- none"]), "",
         "Not here yet: plots (success against attempts, Θ over attempts, a confusion matrix), and the "
         "same with tracked regions (`--perception tracked`).", ""]
     return "\n".join(lines)
