@@ -20,7 +20,6 @@ from dataclasses import replace
 
 import cv2
 import numpy as np
-import pybullet
 
 from perception.tracker import PlanarTracker, TrackerParams
 from sims.scenes import SCENES
@@ -51,10 +50,7 @@ def record(name: str, seed: int) -> dict:
     try:
         keep()
         first = station.template(obj, links)
-        position, orientation = station.pose(obj)
-        pose = np.eye(4)
-        pose[:3, :3] = np.array(pybullet.getMatrixFromQuaternion(orientation)).reshape(3, 3)
-        pose[:3, 3] = position
+        pose = station.transform_object_to_world(obj)
         skills = [scene.skill(skill_name, theta)] + ([scene.skill("lift", 0.08)] if skill_name == "scoop" else [])
         for skill in skills:
             skill.start()

@@ -13,7 +13,6 @@ from dataclasses import replace
 
 import cv2
 import numpy as np
-import pybullet
 
 from perception.hierarchy import ObjectView
 from perception.segment import SegmentParams, reference_colours, segment_deformable
@@ -27,11 +26,11 @@ RESTING_TRACKER = replace(EXECUTIVE_TRACKER, translation_sigma_m=(0.0005, 0.0005
                           rotation_sigma_rad=(0.0005, 0.0005, 0.002))
 
 
-def _pose_4x4(position, orientation_xyzw) -> np.ndarray:
-    transform = np.eye(4)
-    transform[:3, :3] = np.array(pybullet.getMatrixFromQuaternion(orientation_xyzw)).reshape(3, 3)
-    transform[:3, 3] = position
-    return transform
+def _translated(image: np.ndarray, shift_px: np.ndarray) -> np.ndarray:
+    """The image (mask or colours) moved by (dx, dy) pixels, emptiness filling in behind."""
+    matrix = np.float32([[1, 0, shift_px[0]], [0, 1, shift_px[1]]])
+    height, width = image.shape[:2]
+    return cv2.warpAffine(image, matrix, (width, height), flags=cv2.INTER_NEAREST)
 
 
 class DeformableRegion:
@@ -56,18 +55,12 @@ class DeformableRegion:
         region = segment_deformable(image, prior, colours=self.colours)
         if not region.any():
             return self.view  # lost for a frame: keep the last region
-        dy, dx = np.argwhere(region).mean(0) - self._centroid0
-        shift = np.float32([[1, 0, dx], [0, 1, dy]])
-        height, width = region.shape
-        appearance = cv2.warpAffine(self.template.appearance, shift, (width, height), flags=cv2.INTER_NEAREST)
-        self.view = ObjectView(mask=region, appearance=appearance)
+        moved = (np.argwhere(region).mean(0) - self._centroid0)[::-1]
+        self.view = ObjectView(mask=region, appearance=_translated(self.template.appearance, moved))
         return self.view
 
     def _shifted(self, shift_px: np.ndarray) -> np.ndarray:
-        matrix = np.float32([[1, 0, shift_px[0]], [0, 1, shift_px[1]]])
-        height, width = self.view.mask.shape
-        return cv2.warpAffine(self.view.mask.astype(np.uint8), matrix, (width, height),
-                              flags=cv2.INTER_NEAREST) > 0
+        return _translated(self.view.mask.astype(np.uint8), shift_px) > 0
 
     def _colour_share(self, image: np.ndarray, mask: np.ndarray) -> float:
         pixels = image[mask].astype(np.float32)
@@ -92,7 +85,7 @@ class RegionTracking:
             if obj in deformable:
                 self.followers[name] = DeformableRegion(template)
             else:
-                pose = _pose_4x4(*station.pose(obj))
+                pose = station.transform_object_to_world(obj)
                 params = EXECUTIVE_TRACKER if obj in self._tool_poses else RESTING_TRACKER
                 self.followers[name] = PlanarTracker(camera, template, pose, rng, params)
 

@@ -141,6 +141,14 @@ class Station:
             self.body(name), physicsClientId=self.client_id)
         return np.array(position), np.array(orientation)
 
+    def transform_object_to_world(self, name: str) -> np.ndarray:
+        """The object's base pose as a 4x4 transform [m]."""
+        position, orientation = self.pose(name)
+        transform = np.eye(4)
+        transform[:3, :3] = np.array(pybullet.getMatrixFromQuaternion(orientation)).reshape(3, 3)
+        transform[:3, 3] = position
+        return transform
+
     def velocity(self, name: str) -> tuple[np.ndarray, np.ndarray]:
         """Linear [m/s] and angular [rad/s] velocity of the object's base, world frame."""
         linear, angular = pybullet.getBaseVelocity(self.body(name), physicsClientId=self.client_id)
