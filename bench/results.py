@@ -17,14 +17,11 @@ from multiprocessing import get_context
 from pathlib import Path
 
 import numpy as np
-import py_trees
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import folder_table  # noqa: E402  (a sibling bench script)
 
 from executive.bench import run_trial  # noqa: E402
-from executive.loader import load_task  # noqa: E402
-from executive.runner import RunOptions, run_task  # noqa: E402
 from sims.scenes.insertion import sample_params as sample_insertion  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -33,15 +30,14 @@ EGG_TASK = ROOT / "trees" / "tasks" / "serve_egg.yaml"
 
 
 def folder_trial(job: tuple[int, int]) -> dict:
+    """One Experiment 1 trial: folder individual ``folder`` kept, the trial's grip jitter drawn."""
     folder, trial = job
     params = sample_insertion(np.random.default_rng(10_000 + 100 * folder + trial),
                               folder_table.folder_individual(folder))
-    py_trees.blackboard.Blackboard.clear()
-    result = run_task(load_task(FOLDER_TASK), RunOptions(seed=trial, out_dir=Path("runs/results/folder"),
-                                                         save_frames=False, log_ticks=False, scene_params=params))
-    checks = [(c["relation"], (c.get("ground_truth") or {}).get("relation")) for c in result.checks]
-    return {"folder": folder, "trial": trial, "success": result.success_ground_truth,
-            "motions": sum(1 for a in result.attempts), "checks": checks}
+    record = run_trial((str(FOLDER_TASK), trial, True, "runs/results/folder", None, params))
+    return {"folder": folder, "trial": trial, "success": record["success"],
+            "motions": sum(record["attempts"].values()),
+            "checks": [(c["relation"], c["true_relation"]) for c in record["checks"]]}
 
 
 def agreement(checks: list[tuple[str, str | None]]) -> tuple[int, int]:

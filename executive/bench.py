@@ -32,17 +32,20 @@ class BenchOptions:
     perception: str | None = None  # overrides the task's: oracle or tracked
 
 
-def run_trial(job: tuple[str, int, bool, str, str | None]) -> dict:
-    """One trial, never raising: its outcome, attempts and checks, or the crash's reason."""
-    task_path, seed, recovery, out_dir, perception = job
+def run_trial(job: tuple) -> dict:
+    """One trial, never raising: its outcome, attempts and checks, or the crash's reason.
+
+    job: (task path, seed, recovery, output folder, perception or None[, scene parameters]).
+    """
+    task_path, seed, recovery, out_dir, perception, *scene_params = job
     try:
         py_trees.blackboard.Blackboard.clear()
         task = load_task(task_path)
         if perception:
             task = replace(task, perception=perception)
-        result = run_task(task, RunOptions(seed=seed, out_dir=Path(out_dir) / f"seed{seed}",
-                                                           recovery=recovery, save_frames=False,
-                                                           log_ticks=False))
+        result = run_task(task, RunOptions(seed=seed, out_dir=Path(out_dir) / f"seed{seed}", recovery=recovery,
+                                           save_frames=False, log_ticks=False,
+                                           scene_params=scene_params[0] if scene_params else None))
     except Exception as error:  # a crash is a failed trial with its reason, not a lost one
         return {"seed": seed, "status": "crash", "success": False, "tree_success": False,
                 "reason": f"{type(error).__name__}: {error}",

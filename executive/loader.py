@@ -76,7 +76,7 @@ def _number(node: Located, what: str, minimum: float | None = None, maximum: flo
     return value
 
 
-def _format(root: dict[str, Located], node: Located, expected: str) -> None:
+def _format(root: dict[str, Located], expected: str) -> None:
     if root["format"].value != expected:
         raise root["format"].error(f"format must be {expected!r}, got {root['format'].value!r}")
 
@@ -88,7 +88,7 @@ def load_op_template(path: str | Path) -> OpTemplate:
     root = _mapping(node, "an operation template",
                     ("format", "op", "name", "summary", "change", "roles", "check", "algorithm",
                      "parameters", "tree"))
-    _format(root, node, OP_FORMAT)
+    _format(root, OP_FORMAT)
     number = _number(root["op"], "op", 1, 8, integer=True)
     algorithm = _choice(root["algorithm"], "algorithm", tuple(ALGORITHM_PARAMS))
     wanted = "alg2" if number in (7, 8) else "alg1"
@@ -197,7 +197,7 @@ def _load_task(path: Path, templates: dict[str, OpTemplate], stack: tuple[Path, 
     node = load_located(path)
     root = _mapping(node, "a task", ("format", "task", "scene", "success", "steps"),
                     ("perception", "max_ticks"))
-    _format(root, node, TASK_FORMAT)
+    _format(root, TASK_FORMAT)
     scene_name = _choice(root["scene"], "scene", SCENES)
     scene = SCENES[scene_name]
     perception = _choice(root["perception"], "perception", PERCEPTION_MODES) if "perception" in root \

@@ -15,7 +15,7 @@ import cv2
 import numpy as np
 
 from perception.hierarchy import ObjectView
-from perception.segment import SegmentParams, reference_colours, segment_deformable
+from perception.segment import SegmentParams, near_colours, reference_colours, segment_deformable
 from perception.tracker import PlanarTracker, TrackerParams
 
 # Fewer particles and samples than the tracker's defaults: checks need a region every 0.2 s,
@@ -63,11 +63,10 @@ class DeformableRegion:
         return _translated(self.view.mask.astype(np.uint8), shift_px) > 0
 
     def _colour_share(self, image: np.ndarray, mask: np.ndarray) -> float:
-        pixels = image[mask].astype(np.float32)
+        pixels = image[mask]
         if len(pixels) == 0:
             return 0.0
-        nearest = np.min(np.abs(pixels[:, None, :] - self.colours[None]).sum(-1), axis=1)
-        return float(np.mean(nearest <= SegmentParams().colour_tolerance))
+        return float(np.mean(near_colours(pixels, self.colours, SegmentParams().colour_tolerance)))
 
 
 class RegionTracking:

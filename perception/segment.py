@@ -56,6 +56,12 @@ def reference_colours(appearance: np.ndarray, mask: np.ndarray,
     return centres
 
 
+def near_colours(pixels: np.ndarray, colours: np.ndarray, tolerance: float) -> np.ndarray:
+    """Which pixels (…x3) lie within ``tolerance`` (L1 over RGB) of some reference colour (kx3)."""
+    distance = np.abs(pixels.astype(np.float32)[..., None, :] - colours).sum(-1)
+    return distance.min(axis=-1) <= tolerance
+
+
 def segment_deformable(image: np.ndarray, prior_mask: np.ndarray,
                        params: SegmentParams = SegmentParams(),
                        colours: np.ndarray | None = None) -> np.ndarray:
@@ -80,9 +86,7 @@ def segment_deformable(image: np.ndarray, prior_mask: np.ndarray,
     cv2.grabCut(crop, labels, None, background, foreground, params.iterations, cv2.GC_INIT_WITH_MASK)
     cut = (labels == cv2.GC_FGD) | (labels == cv2.GC_PR_FGD)
     if colours is not None:
-        pixels = image[top:bottom, left:right].astype(np.float32)
-        nearest = np.min(np.abs(pixels[:, :, None, :] - colours[None, None]).sum(-1), axis=-1)
-        cut &= nearest <= params.colour_tolerance
+        cut &= near_colours(image[top:bottom, left:right], colours, params.colour_tolerance)
     region = np.zeros(prior_mask.shape, bool)
     region[top:bottom, left:right] = cut
     return region
