@@ -78,8 +78,11 @@ def box(half_extents, position, orientation_xyzw=(0.0, 0.0, 0.0, 1.0), rgba=(0.8
     return Piece(pybullet.GEOM_BOX, tuple(position), tuple(orientation_xyzw), tuple(half_extents), rgba=rgba)
 
 
-def cylinder(radius_m, length_m, position, rgba=(0.8, 0.8, 0.8, 1.0)) -> Piece:
-    return Piece(pybullet.GEOM_CYLINDER, tuple(position), radius_m=radius_m, length_m=length_m, rgba=rgba)
+def cylinder(radius_m, length_m, position, rgba=(0.8, 0.8, 0.8, 1.0),
+             orientation_xyzw=(0.0, 0.0, 0.0, 1.0)) -> Piece:
+    """A cylinder along its frame's z."""
+    return Piece(pybullet.GEOM_CYLINDER, tuple(position), tuple(orientation_xyzw), radius_m=radius_m,
+                 length_m=length_m, rgba=rgba)
 
 
 def add_compound(client: int, colliding: list[Piece], visible: list[Piece], mass_kg: float,
@@ -307,6 +310,54 @@ def add_box(client: int, half_extents: tuple[float, float, float], mass_kg: floa
 
 
 @dataclass(frozen=True)
+class BendingSheetSpec:
+    """A plastic sheet held along its −y edge: a strip ``held_m`` long that the hand holds, and
+    a leaf, the rest, hinged to it about x. The hinge lumps the sheet's bending into one joint
+    that holds its shape up to ``bend_torque_nm`` [N·m] and gives beyond it, up to ``max_bend_rad``
+    either way, so a leading edge pushed against an edge bends aside instead of stopping the hand."""
+
+    half_extents_m: tuple[float, float, float] = (0.09, 0.13, 0.0005)
+    held_m: float = 0.04
+    mass_kg: float = 0.03
+    bend_torque_nm: float = 0.3
+    max_bend_rad: float = 0.5
+    friction: float = 0.3
+    rgba: tuple[float, float, float, float] = (0.85, 0.12, 0.1, 1.0)
+
+
+def add_bending_sheet(client: int, spec: BendingSheetSpec, position: tuple[float, float, float]) -> int:
+    """The body's frame is the flat sheet's centre; link 0 is the leaf."""
+    half_x, half_y, half_z = spec.half_extents_m
+    leaf_half_y = half_y - spec.held_m / 2
+    held_y = -half_y + spec.held_m / 2
+    hinge_y = -half_y + spec.held_m
+    held_mass = spec.mass_kg * spec.held_m / (2 * half_y)
+
+    def shapes(half_extents, centre):
+        return (pybullet.createCollisionShape(pybullet.GEOM_BOX, halfExtents=half_extents,
+                                              collisionFramePosition=centre, physicsClientId=client),
+                pybullet.createVisualShape(pybullet.GEOM_BOX, halfExtents=half_extents, rgbaColor=spec.rgba,
+                                           visualFramePosition=centre, physicsClientId=client))
+
+    held_collision, held_visual = shapes((half_x, spec.held_m / 2, half_z), (0, held_y, 0))
+    leaf_collision, leaf_visual = shapes((half_x, leaf_half_y, half_z), (0, leaf_half_y, 0))
+    # The base's inertial frame stays at the body's frame (PyBullet reports a body's pose at it);
+    # the held strip's mass is small and always in the hand.
+    body = pybullet.createMultiBody(
+        held_mass, held_collision, held_visual, position,
+        linkMasses=[spec.mass_kg - held_mass], linkCollisionShapeIndices=[leaf_collision],
+        linkVisualShapeIndices=[leaf_visual], linkPositions=[(0, hinge_y, 0)],
+        linkOrientations=[(0, 0, 0, 1)], linkInertialFramePositions=[(0, leaf_half_y, 0)],
+        linkInertialFrameOrientations=[(0, 0, 0, 1)], linkParentIndices=[0],
+        linkJointTypes=[pybullet.JOINT_REVOLUTE], linkJointAxis=[(1, 0, 0)], physicsClientId=client)
+    pybullet.setJointMotorControl2(body, 0, pybullet.POSITION_CONTROL, targetPosition=0.0,
+                                   force=spec.bend_torque_nm, physicsClientId=client)
+    pybullet.changeDynamics(body, 0, jointLowerLimit=-spec.max_bend_rad, jointUpperLimit=spec.max_bend_rad,
+                            physicsClientId=client)
+    return _finish(client, body, spec.friction, links=1)
+
+
+@dataclass(frozen=True)
 class FolderSpec:
     """A paper folder: a back sheet, and a front sheet joined to it along the closed edge (+y)
     and sprung open by ``gap_m`` at the opening, where the back sheet's lip of ``lip_m`` sticks
@@ -347,5 +398,9 @@ def add_folder(client: int, spec: FolderSpec, position: tuple[float, float, floa
         box((spec.width_m / 2, curl / 2, thickness / 2),
             (0, -math.cos(spec.flare_rad) * curl / 2, -math.sin(spec.flare_rad) * curl / 2),
             pybullet.getQuaternionFromEuler([spec.flare_rad, 0, 0]), spec.rgba),
+        # The fold between the lip and its curl is round, as bent paper is; two box corners
+        # there would catch a sliding edge on a ledge a tenth of a millimetre high.
+        cylinder(thickness / 2, spec.width_m, (0, 0, 0), spec.rgba,
+                 pybullet.getQuaternionFromEuler([0, math.pi / 2, 0])),
     ]
     return add_compound(client, pieces, pieces, spec.mass_kg, position, orientation_xyzw, spec.friction)

@@ -14,8 +14,10 @@ Each still object's set-up varies — where its edge sits relative to nominal, h
 in the hand, how far the folder or sleeve is sprung open — so the angle that brings the sheet
 between the container's sheets differs per individual (Table I). Too high and the sheet rides
 over the container's front, too low and it catches under the back sheet's lip; in between it
-goes inside. A plastic file bends when blocked; rigid here, it turns in a grip that gives at a
-few newtons instead of being forced through a sheet.
+goes inside. The plastic file bends when its edge is blocked (``sims.parts.BendingSheetSpec``: a
+leaf hinged to the strip in the hand, giving beyond 0.3 N·m, ~1.4 N at the edge), so an edge
+that meets the fold of the folder's lip slides on instead of stopping on it; the card (Op.8) is
+rigid and slips in a grip that gives at a few newtons instead of being forced through a sheet.
 """
 
 from __future__ import annotations
@@ -27,7 +29,7 @@ import pinocchio as pin
 
 from perception.hierarchy import Relation
 from sims.panda import GraspSpec
-from sims.parts import FolderSpec, add_box, add_folder
+from sims.parts import BendingSheetSpec, FolderSpec, add_bending_sheet, add_box, add_folder
 from sims.scenes.holding import TOOL_DOWN, put_in_hand, tool_pose_for, transform
 from sims.station import PhysicsSpec, Station, StationSpec, mount
 from skills.motion import CartesianPath, Waypoint
@@ -117,8 +119,12 @@ class InsertionScene:
         individual = params.individual
         self.container_spec = replace(FOLDER, gap_m=individual.gap_m)
         container = add_folder(client, self.container_spec, (0, 0, 1.0))
-        sheet = add_box(client, SHEET_HALF_EXTENTS_M, 0.03, (0, 0, 1.2), rgba=self.sheet_rgba,
-                        friction=0.3)
+        if self.moving_is_container:
+            sheet = add_box(client, SHEET_HALF_EXTENTS_M, 0.03, (0, 0, 1.2), rgba=self.sheet_rgba,
+                            friction=0.3)
+        else:
+            sheet = add_bending_sheet(client, BendingSheetSpec(SHEET_HALF_EXTENTS_M, rgba=self.sheet_rgba),
+                                      (0, 0, 1.2))
         self.station.add_object(self.moving, sheet if not self.moving_is_container else container)
         self.station.add_object(self.still, container if not self.moving_is_container else sheet)
 

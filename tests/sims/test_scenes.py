@@ -7,7 +7,7 @@ import pytest
 from perception.hierarchy import Relation
 from sims.scenes import SCENES
 from sims.scenes.egg_spatula import EggSpatulaScene, sample_params as sample_egg
-from sims.scenes.insertion import FileFolderScene, Individual, sample_params as sample_insertion
+from sims.scenes.insertion import FileFolderScene, Individual, sample_individual, sample_params as sample_insertion
 from skills.motion import run_to_end
 from skills.skill import SkillStatus
 
@@ -65,5 +65,17 @@ def test_file_bent_too_far_misses_the_folder(bend_deg, expected):
     try:
         run_to_end(scene.insert(bend_deg), scene.station.step_control, 2000)
         assert scene.station.true_relation("file", "folder") is expected
+    finally:
+        scene.station.close()
+
+
+def test_file_meeting_the_folders_lip_at_the_fold_bends_in_instead_of_stubbing():
+    """Folder 12 of Table I at Θ0 = −6°: the file's edge meets the fold between the lip and its
+    curl. A rigid file stopped there, lying over the curl (read as u); the file's bend lets it in."""
+    folder_12 = sample_individual(np.random.default_rng(1011))
+    scene = FileFolderScene(sample_insertion(np.random.default_rng(94), folder_12))
+    try:
+        run_to_end(scene.insert(-6.0), scene.station.step_control, 2000)
+        assert scene.station.true_relation("file", "folder") is Relation.MUTUAL
     finally:
         scene.station.close()
