@@ -51,8 +51,10 @@ class SkillAction(py_trees.behaviour.Behaviour):
         self.skill = None
 
     def initialise(self) -> None:
-        theta = self.blackboard.theta if self.takes_theta else np.asarray(self.step.params["theta0"], float)
-        self.skill = self.context.scene.skill(self.skill_name, theta_argument(np.atleast_1d(theta)))
+        if self.takes_theta:
+            self.skill = self.context.scene.skill(self.skill_name, theta_argument(np.atleast_1d(self.blackboard.theta)))
+        else:
+            self.skill = self.context.scene.skill(self.skill_name)
         self.skill.start()
 
     def update(self) -> Status:
@@ -66,7 +68,8 @@ class SkillAction(py_trees.behaviour.Behaviour):
 
 
 class RecoveryAction(SkillAction):
-    """The step's recovery skill, before every attempt but the first; succeeds at once otherwise."""
+    """The step's recovery skill, with its own defaults, before every attempt but the first;
+    succeeds at once otherwise."""
 
     def __init__(self, name: str, step: StepSpec, context: RunContext) -> None:
         super().__init__(name, step, context, step.recovery or "", takes_theta=False)

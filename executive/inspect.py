@@ -83,13 +83,15 @@ def stand_in_tree(nodes: list[dict], statuses: dict[str, tuple[str, str]]) -> py
 
 
 def attempts_table(ticks: list[dict]) -> list[str]:
-    checks, rows = {}, []
+    """One row per attempt, with the check it ended on; an attempt whose skill failed before its
+    check has none (a step redone by a group counts its attempts from 1 again)."""
+    pending_check, rows = {}, []
     for line in ticks:
         for event in line["events"]:
             if event["event"] == "check":
-                checks[(event["step"], event["attempt"])] = event
+                pending_check[event["step"]] = event
             elif event["event"] == "attempt":
-                check = checks.get((event["step"], event["attempt"]), {})
+                check = pending_check.pop(event["step"], {})
                 truth = (check.get("ground_truth") or {}).get("relation", "-")
                 delta = check.get("delta_m")
                 rows.append(

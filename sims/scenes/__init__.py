@@ -3,6 +3,7 @@
     params = entry.sample_params(rng)          # np.random.Generator: what varies per seed
     scene = entry.build(params, gui=False)     # owns a Station; scene.station.close() ends it
     skill = scene.skill(name, theta)           # one of scene.skill_names, with policy Θ
+    skill = scene.skill(name)                  # ... with the skill's own defaults (recoveries)
 """
 
 from __future__ import annotations

@@ -107,37 +107,48 @@ class EggSpatulaScene:
         rotation = pin.rpy.rpyToMatrix(0.0, pitch_rad, 0.0)
         return transform(centre_world, rotation)
 
-    def _blade_on_pan(self, x_world: float) -> np.ndarray:
+    def _blade_on_pan(self, x_world: float, y_world: float) -> np.ndarray:
         """Blade centre with its front edge pressed onto the pan's surface, pitched as for
         scooping; the target lies below the surface and the hand's grasp gives way, so the edge
         stays on the pan despite the arm's millimetres of tracking error."""
         half = self.spatula_spec.blade_length_m / 2
         height = self._pan_surface_z() - BLADE_PRESS_M + np.sin(BLADE_PITCH_RAD) * half
-        return np.array([x_world, PAN_CENTRE_WORLD[1], height])
+        return np.array([x_world, y_world, height])
 
     def _spatula_waypoint(self, blade_pose_world: np.ndarray, duration_s: float) -> Waypoint:
         return Waypoint(tool_pose_for(blade_pose_world, self.spatula_to_tool), duration_s)
 
     # --- skills -------------------------------------------------------------------------------
-    def skill(self, name: str, theta: float = 0.0):
-        """The named skill with policy parameter Θ (its meaning is per skill, see each)."""
+    def skill(self, name: str, theta=None):
+        """The named skill with policy parameter Θ (its meaning is per skill, see each); a Θ of
+        several entries gives the skill's arguments in order; None, the skill's defaults."""
         factories = {"scoop": self.scoop, "lift": self.lift, "place_on_dish": self.place_on_dish,
                      "withdraw": self.withdraw, "shake_pan": self.shake_pan}
-        return factories[name](theta)
+        arguments = () if theta is None else tuple(float(entry) for entry in np.atleast_1d(theta))
+        return factories[name](*arguments)
 
-    def scoop(self, standoff_m: float = 0.0):
+    def scoop(self, standoff_m: float = 0.0, lateral_m: float = 0.0):
         """Op.5. Push the blade along the pan (+x) under the egg's nominal place, ending with the
-        blade's centre ``standoff_m`` short of it (negative: beyond). Θ = standoff_m.
+        blade's centre ``standoff_m`` short of it (negative: beyond) and ``lateral_m`` to its
+        right (−y; negative: to its left). Θ = (standoff_m[, lateral_m]).
 
         The blade comes down behind the nominal egg, or further back when Θ says the egg lies
         further back, so that it always pushes at least MIN_PUSH_M: coming down on top of an
-        egg that lies behind its nominal place would not be a scoop."""
+        egg that lies behind its nominal place would not be a scoop. An aim outside the pan
+        (Θ learnt from an egg that left it) is brought back to the pan's bottom: the blade
+        comes down on it with its back at the near rim at the furthest and pushes at most to
+        the far rim, and its sides stay inside."""
         half = self.spatula_spec.blade_length_m / 2
+        radius = self.pan_spec.radius_m
         nominal_egg_x = PAN_CENTRE_WORLD[0]
-        end_x = nominal_egg_x - standoff_m
+        end_x = min(nominal_egg_x - standoff_m, PAN_CENTRE_WORLD[0] + radius)
         start_x = min(nominal_egg_x - NOMINAL_EGG_RADIUS_M - 0.01 - half, end_x - MIN_PUSH_M)
-        start = self._blade_on_pan(start_x)
-        end = self._blade_on_pan(end_x)
+        start_x = max(start_x, PAN_CENTRE_WORLD[0] - radius + half)
+        end_x = max(end_x, start_x + MIN_PUSH_M)
+        lateral_limit = radius - self.spatula_spec.blade_width_m / 2
+        y_world = PAN_CENTRE_WORLD[1] - float(np.clip(lateral_m, -lateral_limit, lateral_limit))
+        start = self._blade_on_pan(start_x, y_world)
+        end = self._blade_on_pan(end_x, y_world)
         period = self.station.control_period_s
 
         def plan(_: pin.SE3):
@@ -185,7 +196,8 @@ class EggSpatulaScene:
 
     def shake_pan(self, amplitude_m: float = 0.03):
         """Recovery before another scoop: lift the blade clear, then jerk the pan away from the
-        robot and bring it back slowly, three times, so the egg slides back towards the centre."""
+        robot by ``amplitude_m`` and bring it back slowly, three times: the egg's inertia keeps it
+        while the pan jerks, so an egg the blade pushed ahead slides back towards the centre."""
         period = self.station.control_period_s
         left = self.station.arms["left"]
         pan_home = transform(PAN_CENTRE_WORLD)

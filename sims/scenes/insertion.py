@@ -155,10 +155,10 @@ class InsertionScene:
     def _moving_pose(self, bend_deg: float, slide_m: float) -> np.ndarray:
         return self._grip_pose(bend_deg, slide_m) @ self.moving_in_grip
 
-    def skill(self, name: str, theta: float = -6.0):
+    def skill(self, name: str, theta: float | None = None):
         if name != "insert":
             raise KeyError(name)
-        return self.insert(theta)
+        return self.insert() if theta is None else self.insert(theta)
 
     def insert(self, bend_deg: float = -6.0):
         """Back to the start, bend the wrist to Θ = bend_deg [deg], slide in."""

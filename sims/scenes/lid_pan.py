@@ -86,10 +86,11 @@ class LidPanScene:
     def _lid_waypoint(self, lid_position: np.ndarray, duration_s: float) -> Waypoint:
         return Waypoint(tool_pose_for(transform(lid_position), self.lid_to_tool), duration_s)
 
-    def skill(self, name: str, theta=(0.0, 0.0)):
+    def skill(self, name: str, theta=None):
+        """The named skill with policy parameter Θ; None, the skill's defaults."""
         factories = {"place_lid": self.place_lid, "take_lid_off": self.take_lid_off,
-                     "grip_harder": lambda _: self.grip_harder()}
-        return factories[name](np.asarray(theta, float))
+                     "grip_harder": self.grip_harder}
+        return factories[name]() if theta is None else factories[name](np.asarray(theta, float))
 
     def _take_hold(self, period: float) -> list:
         """If the hand is empty, reach for the knob where the robot last left the lid and grip.

@@ -13,10 +13,10 @@ steps:
         - op: scoop           # Op.5: spatula A under egg B, B on pan C
           id: scoop
           bind: {A: spatula.blade, B: egg, C: pan}
-          skill: scoop        # Θ: the blade's aim short of the egg's nominal place [m] along x
+          skill: scoop        # Θ: the blade's aim short of the egg's nominal place [m], along x and y
           recovery: shake_pan # before every retry: the egg slides back towards the centre
-          delta: {plane_z_m: 0.004, components: [x]}
-          params: {theta0: 0.0, eta: 1.0, delta0_m: 0.02, max_attempts: 5}
+          delta: {plane_z_m: 0.004, components: [x, y]}
+          params: {theta0: [0.0, 0.0], eta: 1.0, delta0_m: 0.02, max_attempts: 5}
         - op: lift            # Op.4: the egg moves with the spatula
           id: lift
           bind: {A: spatula.blade, B: egg, C: pan}
@@ -28,7 +28,8 @@ steps:
           bind: {A: spatula.blade, B: egg, C: dish}
           skill: place_on_dish
           delta: {plane_z_m: 0.006, components: [y]}
-          params: {theta0: 0.0, delta0_m: 0.06, max_attempts: 1}
+          # on the dish (radius 10 cm) when the egg's centre is within 8 cm of the dish's
+          params: {theta0: 0.0, delta0_m: 0.08, max_attempts: 1}
   - op: withdraw              # Op.6: spatula A and egg B apart
     id: withdraw
     bind: {A: spatula.blade, B: egg, C: dish}
