@@ -22,10 +22,12 @@ def true_relation(body_id_image: np.ndarray, body_a: int, mask_a: np.ndarray, bo
     body_id_image: HxW body ids of the scene render; mask_a, mask_b: the amodal masks; with
     link_image, links_a/links_b restrict what counts as seeing A or B to those links.
     A body counts as seen in the overlap when at least ``min_visible_px`` pixels of the overlap,
-    away from its edge (the outermost pixel ring is left out), show it: along a long edge of a
-    thin sheet, rasterisation shows a few pixels of whatever lies beneath, which does not make
-    a pair mutual. An overlap with no pixel away from its edge is contact, independent. None:
-    the overlap exists but a third body hides all of it.
+    away from its edge (the outermost pixel ring is left out), show it in patches at least
+    3 px across (a 3x3 opening): along a long edge of a thin sheet, rasterisation shows a pixel
+    or two of whatever lies beneath, and a thin sheet's edge poking through another where the
+    solver let them interpenetrate shows as a strip as narrow — neither makes a pair mutual. An
+    overlap with no pixel away from its edge is contact, independent. None: the overlap exists
+    but a third body hides all of it.
     """
     overlap = mask_a & mask_b
     if not overlap.any():
@@ -39,8 +41,8 @@ def true_relation(body_id_image: np.ndarray, body_a: int, mask_a: np.ndarray, bo
         shows_a &= np.isin(link_image, links_a)
     if link_image is not None and links_b is not None:
         shows_b &= np.isin(link_image, links_b)
-    seen_a = np.count_nonzero(inner & shows_a) >= min_visible_px
-    seen_b = np.count_nonzero(inner & shows_b) >= min_visible_px
+    seen_a = np.count_nonzero(_patches(inner & shows_a)) >= min_visible_px
+    seen_b = np.count_nonzero(_patches(inner & shows_b)) >= min_visible_px
     if seen_a and seen_b:
         return Relation.MUTUAL
     if seen_a:
@@ -48,3 +50,9 @@ def true_relation(body_id_image: np.ndarray, body_a: int, mask_a: np.ndarray, bo
     if seen_b:
         return Relation.ONE_WAY_DOWN
     return None
+
+
+def _patches(mask: np.ndarray) -> np.ndarray:
+    """The parts of a bool mask at least 3 px across."""
+    return cv2.morphologyEx(mask.astype(np.uint8), cv2.MORPH_OPEN, np.ones((3, 3), np.uint8),
+                            borderType=cv2.BORDER_CONSTANT, borderValue=0).astype(bool)

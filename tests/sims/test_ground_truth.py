@@ -35,8 +35,15 @@ def test_visible_b_in_the_overlap_is_one_way_down():
 def test_both_seen_inside_the_overlap_is_mutual():
     a, b = masks()
     seen = painted(a, b, 1)
-    seen[10:12, 9:15] = 2  # B shows through in the middle of the overlap
+    seen[9:12, 9:15] = 2  # B shows through over half the overlap, 3 px across; A over the rest
     assert true_relation(seen, 1, a, 2, b) is Relation.MUTUAL
+
+
+def test_a_strip_two_pixels_across_inside_the_overlap_does_not_make_mutual():
+    a, b = masks()
+    seen = painted(a, b, 1)
+    seen[10:12, 9:15] = 2  # B's edge pokes through A in a 2 px strip: interpenetration
+    assert true_relation(seen, 1, a, 2, b) is Relation.ONE_WAY_UP
 
 
 def test_the_hidden_body_along_the_overlap_edge_does_not_make_mutual():
