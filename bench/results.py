@@ -1,11 +1,12 @@
 """Regenerates docs/RESULTS.md: the paper's experiments in simulation, beside the paper's numbers.
 
+    pip install -e '.[plots]'   # matplotlib, for the figures
     python bench/results.py [--workers 2] [--folders 20] [--trials-per-folder 5] [--egg-seeds 50]
 
 Table I (states over bend angles per folder), Experiment 1 (file into folder: each folder
 individual kept for several trials, Alg. 2 from Θ0 = −6°), Experiment 2 (serve the egg, open loop
-and with recovery). Success is the simulator's ground truth; S is the camera's. The last line
-printed is JSON.
+and with recovery), the figures (docs/img/results/) and one run's checks as the camera saw them.
+Success is the simulator's ground truth; S is the camera's. The last line printed is JSON.
 """
 
 from __future__ import annotations
@@ -19,25 +20,53 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-import folder_table  # noqa: E402  (a sibling bench script)
+import folder_table  # noqa: E402  (sibling bench scripts)
+import plots  # noqa: E402
 
 from executive.bench import run_trial  # noqa: E402
+from executive.loader import load_task  # noqa: E402
+from executive.runner import RunOptions, run_task  # noqa: E402
 from sims.scenes.insertion import sample_params as sample_insertion  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 FOLDER_TASK = ROOT / "trees" / "tasks" / "file_into_folder.yaml"
 EGG_TASK = ROOT / "trees" / "tasks" / "serve_egg.yaml"
+FIGURES = ROOT / "docs" / "img" / "results"
+
+
+def folder_params(folder: int, trial: int):
+    """Experiment 1's set-up: folder individual ``folder`` kept, the trial's grip jitter drawn."""
+    return sample_insertion(np.random.default_rng(10_000 + 100 * folder + trial),
+                            folder_table.folder_individual(folder))
 
 
 def folder_trial(job: tuple[int, int]) -> dict:
-    """One Experiment 1 trial: folder individual ``folder`` kept, the trial's grip jitter drawn."""
     folder, trial = job
-    params = sample_insertion(np.random.default_rng(10_000 + 100 * folder + trial),
-                              folder_table.folder_individual(folder))
-    record = run_trial((str(FOLDER_TASK), trial, True, "runs/results/folder", None, params))
+    record = run_trial((str(FOLDER_TASK), trial, True, "runs/results/folder", None, folder_params(folder, trial)))
     return {"folder": folder, "trial": trial, "success": record["success"],
-            "motions": sum(record["attempts"].values()),
+            "motions": sum(record["attempts"].values()), "attempts": record["attempts"],
+            "attempt_log": record["attempt_log"],
             "checks": [(c["relation"], c["true_relation"]) for c in record["checks"]]}
+
+
+def pictured_run(folder: int, trial: int) -> list[Path]:
+    """One Experiment 1 trial again, deterministic, with a picture of every check."""
+    out_dir = FIGURES / "folder_run"
+    for old in out_dir.glob("frames/*.png"):
+        old.unlink()
+    result = run_task(load_task(FOLDER_TASK), RunOptions(seed=trial, out_dir=out_dir, save_frames=True,
+                                                         log_ticks=False, scene_params=folder_params(folder, trial)))
+    (out_dir / "tree.jsonl").unlink(missing_ok=True)  # the pictures are what the page shows
+    return sorted(result.frames_dir.glob("*.png")) if result.frames_dir else []
+
+
+def _folders_to_show(folder_runs: list[dict], count: int = 5) -> list[int]:
+    """First trials of folders that needed different numbers of motions, fewest first."""
+    chosen: dict[int, int] = {}
+    for run in folder_runs:
+        if run["trial"] == 0 and run["motions"] not in chosen:
+            chosen[run["motions"]] = run["folder"]
+    return [chosen[m] for m in sorted(chosen)][:count]
 
 
 def agreement(checks: list[tuple[str, str | None]]) -> tuple[int, int]:
@@ -83,12 +112,27 @@ def main() -> None:
                       "agreement_on_successes": agreement(pairs(won)),
                       "agreement_on_failures": agreement(pairs(lost)),
                       "failures": [f"seed {r['seed']}: {r['status']}, {r['reason']}" for r in lost]}
-    args.out.write_text(markdown(rows, exp1, exp2, args))
+    windows = {i: [a for a, s in zip(folder_table.ANGLES_DEG, row) if s == "s"] for i, row in rows.items()}
+    shown_folders = _folders_to_show(folder_runs)
+    pictured = next(r for r in folder_runs if r["success"] and r["motions"] >= 2)
+    figures = {
+        "success": plots.success_against_attempts(FIGURES / "success_against_attempts.png", folder_runs,
+                                                  egg["recovery"]),
+        "theta": plots.theta_over_attempts(FIGURES / "theta_over_attempts.png", folder_runs, shown_folders, windows),
+        "confusion": plots.confusion(
+            FIGURES / "confusion.png",
+            [c for r in folder_runs for c in r["checks"]]
+            + [(c["relation"], c["true_relation"]) for rs in egg.values() for r in rs for c in r["checks"]],
+            "Every check of both experiments"),
+        "run": pictured_run(pictured["folder"], pictured["trial"]),
+        "run_of": (pictured["folder"], pictured["trial"]),
+    }
+    args.out.write_text(markdown(rows, exp1, exp2, args, figures))
     print(args.out.read_text())
     print(json.dumps({"bench": "results", "table_i": rows, "experiment_1": exp1, "experiment_2": exp2}))
 
 
-def markdown(rows: dict, exp1: dict, exp2: dict, args) -> str:
+def markdown(rows: dict, exp1: dict, exp2: dict, args, figures: dict) -> str:
     table = folder_table.markdown(rows).split("\n", 4)[4]  # the table without its title and preamble
     a1, n1 = exp1["agreement"]
     open_loop, recovery = exp2["open loop"], exp2["recovery"]
@@ -124,9 +168,27 @@ def markdown(rows: dict, exp1: dict, exp2: dict, args) -> str:
         f"{share(recovery['agreement_on_failures'])} with recovery |", "",
         "Failed trials with recovery, the tree's last word on each:", "",
         *([f"- {line}" for line in recovery["failures"]] or ["- none"]), "",
-        "Not here yet: plots (success against attempts, Θ over attempts, a confusion matrix), and the "
-        "same with tracked regions (`--perception tracked`).", ""]
+        "## Figures", "",
+        f"![success against attempts]({_relative(figures['success'])})", "",
+        "Share of trials that had succeeded after k attempts of the operation (Experiment 1: "
+        "insertions; Experiment 2, with recovery: scoops, counted again when the group restarts).", "",
+        f"![bend over attempts]({_relative(figures['theta'])})", "",
+        "Alg. 2 on the first trial of folders that needed different numbers of motions: the bend Θ "
+        "tried at each attempt, labelled with the state the camera saw (u, s, d, i); the shaded band "
+        "is the folder's s-window in Table I.", "",
+        f"![confusion matrix]({_relative(figures['confusion'])})", "",
+        "Every check of both experiments (rendered regions): the camera's S against the "
+        "segmentation's relation.", "",
+        f"### One run's checks: folder {figures['run_of'][0] + 1}, trial {figures['run_of'][1] + 1}", "",
+        "Left: the frame with each region's outline (A red, B blue); right: the pixels that voted "
+        "(legend below each).", "",
+        *[f"![check {i}]({_relative(path)})" for i, path in enumerate(figures["run"], start=1)], "",
+        "Tracked regions (`--perception tracked`) are measured in the README, not here.", ""]
     return "\n".join(lines)
+
+
+def _relative(path: Path) -> str:
+    return str(path.relative_to(ROOT / "docs"))
 
 
 if __name__ == "__main__":

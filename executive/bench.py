@@ -49,14 +49,17 @@ def run_trial(job: tuple) -> dict:
     except Exception as error:  # a crash is a failed trial with its reason, not a lost one
         return {"seed": seed, "status": "crash", "success": False, "tree_success": False,
                 "reason": f"{type(error).__name__}: {error}",
-                "where": traceback.format_exc(limit=-1).strip().splitlines()[-2:], "attempts": {}, "checks": []}
+                "where": traceback.format_exc(limit=-1).strip().splitlines()[-2:], "attempts": {}, "attempt_log": [],
+                "checks": []}
     attempts = Counter(record["step"] for record in result.attempts)
     checks = [{"step": c["step"], "relation": c["relation"],
                "true_relation": (c.get("ground_truth") or {}).get("relation")}
               for c in result.checks if "ground_truth" in c]
+    attempt_log = [{"step": a["step"], "attempt": a["attempt"], "theta": a["theta"], "relation": a["relation"],
+                    "outcome": a["outcome"]} for a in result.attempts]
     return {"seed": seed, "status": result.status, "success": result.success_ground_truth,
             "tree_success": result.status == "success", "reason": result.reason,
-            "attempts": dict(attempts), "checks": checks, "time_s": result.time_s,
+            "attempts": dict(attempts), "attempt_log": attempt_log, "checks": checks, "time_s": result.time_s,
             "ground_truth": result.ground_truth}
 
 

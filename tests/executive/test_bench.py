@@ -23,6 +23,11 @@ def test_bench_cli_ends_with_the_json_summary_and_keeps_every_trial(tmp_path):
     trials = [json.loads(line) for line in (tmp_path / "trials.jsonl").read_text().splitlines()]
     assert sorted(t["seed"] for t in trials) == [2, 3]
     assert all(t["checks"] and all(c["true_relation"] for c in t["checks"]) for t in trials)
+    for trial in trials:  # one entry per attempt, Θ as it was tried, the last one ending the step
+        log = trial["attempt_log"]
+        assert [a["attempt"] for a in log] == list(range(1, len(log) + 1))
+        assert len(log) == sum(trial["attempts"].values()) and log[-1]["outcome"] == "goal reached"
+        assert all(len(a["theta"]) == 2 for a in log)
 
 
 def test_a_trial_that_crashes_is_a_failure_with_its_reason(tmp_path):
