@@ -74,6 +74,34 @@ def theta_over_attempts(path: Path, folder_runs: list[dict], folders: list[int],
     return _save(figure, path)
 
 
+def scoop_aim_over_attempts(path: Path, egg_runs: list[dict], count: int = 5) -> Path:
+    """Alg. 1's scoop aim Θ = (standoff, lateral) per scoop for the successful runs that needed
+    the most scoops; each point labelled with the state the camera saw."""
+    def scoops(run):
+        return [a for a in run["attempt_log"] if a["step"] == "scoop"]
+    runs = sorted((r for r in egg_runs if r["success"]), key=lambda r: -len(scoops(r)))[:count]
+    figure, axes = plt.subplots(1, 2, figsize=(9.0, 3.4), sharex=True)
+    short = {"one_way_down": "d", "one_way_up": "u", "mutual": "m", "independent": "i"}
+    for run in runs:
+        log = scoops(run)
+        attempts = range(1, len(log) + 1)
+        for axis, component in zip(axes, (0, 1)):
+            values = [1e3 * a["theta"][component] for a in log]
+            line, = axis.plot(attempts, values, "-o", label=f"seed {run['seed']}")
+            if component == 0:
+                for index, attempt in enumerate(log, start=1):
+                    axis.annotate(short.get(attempt["relation"], "?"), (index, 1e3 * attempt["theta"][0]),
+                                  textcoords="offset points", xytext=(5, -3), color=line.get_color(), fontsize=8)
+    axes[0].set_ylabel("standoff Θ₁ [mm] (negative: push beyond)")
+    axes[1].set_ylabel("lateral Θ₂ [mm]")
+    for axis in axes:
+        axis.set_xlabel("scoop")
+        axis.grid(alpha=0.3)
+    axes[1].legend(fontsize=8)
+    figure.suptitle("Scoop aim over attempts (serve the egg, with recovery)")
+    return _save(figure, path)
+
+
 def confusion_matrix(checks: list[tuple[str, str | None]]) -> np.ndarray:
     """Counts [true relation, S] over the checks that have a true relation, in RELATIONS order."""
     matrix = np.zeros((len(RELATIONS), len(RELATIONS)), int)

@@ -119,6 +119,7 @@ def main() -> None:
         "success": plots.success_against_attempts(FIGURES / "success_against_attempts.png", folder_runs,
                                                   egg["recovery"]),
         "theta": plots.theta_over_attempts(FIGURES / "theta_over_attempts.png", folder_runs, shown_folders, windows),
+        "scoop": plots.scoop_aim_over_attempts(FIGURES / "scoop_aim_over_attempts.png", egg["recovery"]),
         "confusion": plots.confusion(
             FIGURES / "confusion.png",
             [c for r in folder_runs for c in r["checks"]]
@@ -168,6 +169,22 @@ def markdown(rows: dict, exp1: dict, exp2: dict, args, figures: dict) -> str:
         f"{share(recovery['agreement_on_failures'])} with recovery |", "",
         "Failed trials with recovery, the tree's last word on each:", "",
         *([f"- {line}" for line in recovery["failures"]] or ["- none"]), "",
+        "## Where this differs from the paper, and why", "",
+        "- Experiment 1: the folders are rigid paper in simulation and the file bends only where it "
+        "is held (a lumped hinge), so each folder keeps its s-window from trial to trial; the "
+        "paper's folders changed shape between trials (its Folder 1 at −9°). Θ0 = −6° lies inside "
+        "or just below most windows, so Alg. 2 rarely needs more than two motions.",
+        "- Experiment 2, open loop: one attempt per operation, and a check that fails ends the run; "
+        "the paper's baseline ran without the camera at all. Scoops fail for physical reasons: a "
+        "blade that grips the egg better than the pan holds it pushes the egg ahead instead of "
+        "getting under it.",
+        "- Experiment 2, with recovery: the scoop's aim is corrected along both axes from δ and the "
+        "group restarts from the scoop if the egg falls, so nearly every egg is served. What is left "
+        "is an egg that ends up behind the blade against the near rim: a push along +x cannot get "
+        "under it, and the shake (a jerk away from the robot) moves it further back.",
+        "- The estimator runs on rendered regions here (exact to a pixel); its agreement with the "
+        "segmentation is the agreement of two independent readings of the same frame, the camera's "
+        "colours and the renderer's ids, which both leave out strips narrower than 3 px.", "",
         "## Figures", "",
         f"![success against attempts]({_relative(figures['success'])})", "",
         "Share of trials that had succeeded after k attempts of the operation (Experiment 1: "
@@ -176,6 +193,9 @@ def markdown(rows: dict, exp1: dict, exp2: dict, args, figures: dict) -> str:
         "Alg. 2 on the first trial of folders that needed different numbers of motions: the bend Θ "
         "tried at each attempt, labelled with the state the camera saw (u, s, d, i); the shaded band "
         "is the folder's s-window in Table I.", "",
+        f"![scoop aim over attempts]({_relative(figures['scoop'])})", "",
+        "Alg. 1 on the egg runs that needed the most scoops: the aim Θ of each scoop (d: blade under "
+        "the egg, the goal; u: blade on it; m: mutual; i: apart), moved by −η·δ after each miss.", "",
         f"![confusion matrix]({_relative(figures['confusion'])})", "",
         "Every check of both experiments (rendered regions): the camera's S against the "
         "segmentation's relation.", "",

@@ -6,24 +6,30 @@ Sequences are recorded from the scenes, a frame every 0.1 s while a skill moves 
 a hand (the file sliding into the folder past the other hand, the spatula's blade through a
 scoop and a lift, the lid carried onto the pot). Ground truth per frame: the object's amodal
 region, rendered alone. Ours gets the region and pose at t = 0 and the hand's motion from the
-joint encoders (Eq. 1); MIL gets the t = 0 bounding box. Scores: IoU of the region (ours) and
-of the bounding box (both), centre error [px], frames per second of the tracking alone. The
-last line is JSON. (CSRT and KCF need opencv-contrib, not installed here.)
+joint encoders (Eq. 1); OpenCV's trackers get the t = 0 bounding box (MIL here; KCF and CSRT
+need opencv-contrib, which must live in an environment of its own: ``--save DIR`` writes the
+sequences for ``bench/opencv_trackers.py``). Scores: IoU of the region (ours) and of the
+bounding box (all), centre error [px], frames per second of the tracking alone. The last line
+is JSON.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import sys
 import time
 from dataclasses import replace
+from pathlib import Path
 
-import cv2
 import numpy as np
 
-from perception.tracker import PlanarTracker, TrackerParams
-from sims.scenes import SCENES
-from skills.skill import SkillStatus
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from opencv_trackers import available_trackers, bbox, box_iou, run_tracker  # noqa: E402  (a sibling)
+
+from perception.tracker import PlanarTracker, TrackerParams  # noqa: E402
+from sims.scenes import SCENES  # noqa: E402
+from skills.skill import SkillStatus  # noqa: E402
 
 FRAME_EVERY_S = 0.1
 SEQUENCES = {  # name: (scene, skill, Θ, tracked object, links)
@@ -66,26 +72,6 @@ def record(name: str, seed: int) -> dict:
         station.close()
 
 
-def bbox(mask: np.ndarray) -> tuple[int, int, int, int] | None:
-    rows, cols = np.nonzero(mask)
-    if rows.size == 0:
-        return None
-    return int(cols.min()), int(rows.min()), int(cols.max() - cols.min() + 1), int(rows.max() - rows.min() + 1)
-
-
-def box_iou(a, b) -> float:
-    if a is None or b is None:
-        return 0.0
-    x0, y0 = max(a[0], b[0]), max(a[1], b[1])
-    x1, y1 = min(a[0] + a[2], b[0] + b[2]), min(a[1] + a[3], b[1] + b[3])
-    inter = max(0, x1 - x0) * max(0, y1 - y0)
-    return inter / float(a[2] * a[3] + b[2] * b[3] - inter)
-
-
-def centre(box) -> np.ndarray:
-    return np.array([box[0] + box[2] / 2, box[1] + box[3] / 2])
-
-
 def ours(sequence: dict, params: TrackerParams, seed: int) -> dict:
     tracker = PlanarTracker(sequence["camera"], sequence["first"], sequence["pose"], np.random.default_rng(seed), params)
     ious, box_ious, errors, seconds = [], [], [], 0.0
@@ -105,35 +91,23 @@ def ours(sequence: dict, params: TrackerParams, seed: int) -> dict:
             "mean_centre_error_px": round(float(np.mean(errors)), 2), "fps": round(frames / seconds, 1)}
 
 
-def mil(sequence: dict) -> dict:
-    tracker = cv2.TrackerMIL_create()
-    frames = [cv2.cvtColor(f, cv2.COLOR_RGB2BGR) for f in sequence["frames"]]
-    tracker.init(frames[0], bbox(sequence["truths"][0]))
-    box_ious, errors, seconds = [], [], 0.0
-    for index in range(1, len(frames)):
-        start = time.perf_counter()
-        found, box = tracker.update(frames[index])
-        seconds += time.perf_counter() - start
-        truth = bbox(sequence["truths"][index])
-        box = tuple(int(v) for v in box) if found else None
-        box_ious.append(box_iou(box, truth))
-        errors.append(np.linalg.norm(centre(box) - centre(truth)) if box else 1e3)
-    return {"mean_box_iou": round(float(np.mean(box_ious)), 3),
-            "mean_centre_error_px": round(float(np.mean(errors)), 2),
-            "fps": round((len(frames) - 1) / seconds, 1)}
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--particles", type=int, default=200)
+    parser.add_argument("--save", type=Path, help="write each sequence's frames and truths here (.npz)")
     args = parser.parse_args()
     params = replace(TrackerParams(), particles=args.particles)
     results = {}
     for name in SEQUENCES:
         sequence = record(name, args.seed)
-        results[name] = {"frames": len(sequence["frames"]), "ours": ours(sequence, params, args.seed),
-                         "opencv_mil": mil(sequence)}
+        if args.save:
+            args.save.mkdir(parents=True, exist_ok=True)
+            np.savez_compressed(args.save / f"{name}.npz", frames=np.array(sequence["frames"]),
+                                truths=np.array(sequence["truths"]))
+        results[name] = {"frames": len(sequence["frames"]), "ours": ours(sequence, params, args.seed)}
+        for tracker in available_trackers():
+            results[name][f"opencv_{tracker}"] = run_tracker(tracker, sequence["frames"], sequence["truths"])
         print(f"{name}: {results[name]}")
     print(json.dumps({"bench": "tracking", "particles": args.particles, "frame_size": "320x240",
                       "sequences": results}))

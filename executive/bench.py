@@ -16,6 +16,7 @@ from dataclasses import dataclass, replace
 from multiprocessing import get_context
 from pathlib import Path
 
+import numpy as np
 import py_trees
 
 from executive.loader import load_task
@@ -52,8 +53,8 @@ def run_trial(job: tuple) -> dict:
                 "where": traceback.format_exc(limit=-1).strip().splitlines()[-2:], "attempts": {}, "attempt_log": [],
                 "checks": []}
     attempts = Counter(record["step"] for record in result.attempts)
-    checks = [{"step": c["step"], "relation": c["relation"],
-               "true_relation": (c.get("ground_truth") or {}).get("relation")}
+    checks = [{"step": c["step"], "relation": c["relation"], "delta_m": c["delta_m"],
+               "true_relation": c["ground_truth"].get("relation"), "true_delta_m": c["ground_truth"].get("delta_m")}
               for c in result.checks if "ground_truth" in c]
     attempt_log = [{"step": a["step"], "attempt": a["attempt"], "theta": a["theta"], "relation": a["relation"],
                     "outcome": a["outcome"]} for a in result.attempts]
@@ -82,7 +83,15 @@ def summarise(records: list[dict], task_name: str, recovery: bool) -> dict:
         "estimator_agreement_by_true_state": {state: {"checks": len(v), "agreement": round(sum(v) / len(v), 4)}
                                               for state, v in sorted(by_truth.items())},
         "checks": len(checks), "failures": dict(failures),
+        "median_delta_error_mm": _median_delta_error_mm(checks),
     }
+
+
+def _median_delta_error_mm(checks: list[dict]) -> float | None:
+    """|δ − δ from rendered regions| over the checks that measured δ, median [mm]."""
+    errors = [float(np.linalg.norm(np.subtract(c["delta_m"], c["true_delta_m"])))
+              for c in checks if c.get("true_delta_m") is not None and len(c["delta_m"]) == len(c["true_delta_m"])]
+    return round(1e3 * float(np.median(errors)), 2) if errors else None
 
 
 def run_bench(task_path: Path, options: BenchOptions) -> dict:
@@ -122,5 +131,7 @@ def table(summary: dict) -> str:
              else f"{summary['estimator_agreement']:.1%} of {summary['checks']} checks")]
     rows += [(f"  when truly {state}", f"{v['agreement']:.1%} of {v['checks']}")
              for state, v in summary["estimator_agreement_by_true_state"].items()]
+    if summary["median_delta_error_mm"] is not None:
+        rows.append(("δ against rendered regions", f"median error {summary['median_delta_error_mm']} mm"))
     rows += [(f"failures: {reason}", count) for reason, count in summary["failures"].items()]
     return "\n".join(f"{name:32s} {value}" for name, value in rows)

@@ -105,6 +105,7 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
         visited = VisitedNodes(ids)
         tree.visitors.append(visited)
         status, reason = "tick_limit", f"no outcome after {task.max_ticks} ticks"
+        steps_by_id = {step.id: step for step in task.steps}
         for tick in range(1, task.max_ticks + 1):
             context.events.clear()
             tree.tick()
@@ -117,6 +118,9 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
                         (object_a, links_a), (object_b, links_b) = (entry.regions[r] for r in event["pair"])
                         truth = scene.station.true_relation(object_a, object_b, links_a=links_a, links_b=links_b)
                         event["ground_truth"] = {"relation": None if truth is None else truth.value}
+                        true_delta = context.eye.rendered_delta_m(*event["pair"], steps_by_id[event["step"]].delta)
+                        if true_delta is not None:
+                            event["ground_truth"]["delta_m"] = true_delta.tolist()
                     checks.append(event)
                 elif event["event"] == "attempt":
                     attempts.append(event)

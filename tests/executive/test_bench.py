@@ -39,6 +39,15 @@ def test_a_trial_that_crashes_is_a_failure_with_its_reason(tmp_path):
     assert list(summary["failures"].values()) == [1]
 
 
+def test_summary_reports_the_median_delta_error_against_rendered_regions():
+    def check(delta, true_delta):
+        return {"relation": "one_way_up", "true_relation": "one_way_up", "delta_m": delta, "true_delta_m": true_delta}
+    record = {"seed": 0, "status": "success", "success": True, "tree_success": True, "reason": "",
+              "attempts": {"cover": 3}, "checks": [check([0.003, 0.004], [0.0, 0.0]), check([0.0, 0.0], [0.0, 0.0]),
+                                                   check([0.01, 0.0], [0.0, 0.0]), check([], None)]}
+    assert summarise([record], "t", True)["median_delta_error_mm"] == 5.0
+
+
 def test_killed_bench_keeps_every_trial_it_finished(tmp_path):
     import os
     import signal

@@ -48,6 +48,15 @@ def test_log_has_a_header_a_line_per_tick_and_an_outcome(lid_run):
     assert "ground_truth" not in json.dumps(ticks[0]["blackboard"])
 
 
+def test_checks_log_the_delta_of_the_rendered_regions_as_ground_truth(lid_run):
+    """Rendered regions are what the oracle eye checks on, so there the two δ agree exactly."""
+    checks = [c for c in lid_run.checks if c["step"] == "cover_pot"]
+    assert checks and all(c["regions"] == "oracle" for c in checks)
+    for check in checks:
+        assert check["ground_truth"]["delta_m"] == pytest.approx(check["delta_m"], abs=1e-9)
+    assert any(abs(v) > 0.005 for c in checks for v in c["ground_truth"]["delta_m"])  # the first miss
+
+
 def test_inspect_draws_the_tree_and_every_attempt(lid_run):
     text = render(lid_run.log_path)
     assert "cover_pot (Op.1 cover, alg1)" in text and "[✓]" in text
