@@ -35,7 +35,11 @@ def _translated(image: np.ndarray, shift_px: np.ndarray) -> np.ndarray:
 
 class DeformableRegion:
     """A region cut anew each frame; its expected colours are the t = 0 template's, shifted with
-    the region's centroid."""
+    the region's centroid. A cut whose area is more than ``max_area_ratio`` times the t = 0
+    region's, or less than its inverse, has leaked into something of the same colours (the egg
+    into the white hand) or lost most of the object: the moved last region stands in for it."""
+
+    max_area_ratio = 1.5
 
     def __init__(self, template: ObjectView) -> None:
         self.template = template
@@ -53,8 +57,9 @@ class DeformableRegion:
         if not prior.any():
             return self.view
         region = segment_deformable(image, prior, colours=self.colours)
-        if not region.any():
-            return self.view  # lost for a frame: keep the last region
+        ratio = np.count_nonzero(region) / np.count_nonzero(self.template.mask)
+        if not 1.0 / self.max_area_ratio <= ratio <= self.max_area_ratio:
+            region = prior
         moved = (np.argwhere(region).mean(0) - self._centroid0)[::-1]
         self.view = ObjectView(mask=region, appearance=_translated(self.template.appearance, moved))
         return self.view
