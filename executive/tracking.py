@@ -15,7 +15,8 @@ import cv2
 import numpy as np
 
 from perception.hierarchy import ObjectView
-from perception.segment import SegmentParams, near_colours, reference_colours, segment_deformable
+from perception.segment import (SegmentParams, best_label_match_shift, colour_labels, reference_colours,
+                                segment_deformable)
 from perception.tracker import PlanarTracker, TrackerParams
 
 # Fewer particles and samples than the tracker's defaults: checks need a region every 0.2 s,
@@ -40,20 +41,35 @@ class DeformableRegion:
     into the white hand) or lost most of the object: the moved last region stands in for it."""
 
     max_area_ratio = 1.5
+    search_radius_px = 24  # an egg sliding off a tipped blade moves ~15 px in 0.2 s
+    # A search result replaces staying put (or moving with the carrier) only when it matches
+    # clearly better: while the blade covers the egg, the white hand nearby can match its white.
+    search_margin = 0.15
 
     def __init__(self, template: ObjectView) -> None:
         self.template = template
         self.colours = reference_colours(template.appearance, template.mask)
+        self._tolerance = SegmentParams().colour_tolerance
         self.view = template
         self._centroid0 = np.argwhere(template.mask).mean(0)
 
     def step(self, image: np.ndarray, candidate_shifts_px: list[np.ndarray]) -> ObjectView:
-        """Cut the region from a prior: the last region moved by whichever candidate shift
-        (dx, dy) — staying put, or moving as something held under it moved — lands it on the
-        most pixels of the object's colours. (A search around them was tried: it jumps to any
-        white blob, the robot's hand included.)"""
-        prior = max((self._shifted(shift) for shift in [np.zeros(2), *candidate_shifts_px]),
-                    key=lambda mask: self._colour_share(image, mask))
+        """Cut the region from a prior: the last region staying put or moving as something held
+        under it moved, whichever lands its expected colours where the image shows them —
+        unless a search within ``search_radius_px`` of those finds a clearly better match (the
+        egg slid off the blade). Matching where the colours lie, not only which, keeps the egg's
+        region off the white hand: the hand has no yolk."""
+        expected = colour_labels(self.view.appearance, self.colours, self._tolerance)
+
+        def best(radius_px: int) -> tuple[np.ndarray, float]:
+            found = [best_label_match_shift(image, self.view.mask, expected, self.colours, self._tolerance,
+                                            radius_px, centre)
+                     for centre in [np.zeros(2), *candidate_shifts_px]]
+            return max(found, key=lambda shift_and_share: shift_and_share[1])
+
+        shift, share = best(0)
+        searched, searched_share = best(self.search_radius_px)
+        prior = self._shifted(searched if searched_share > share + self.search_margin else shift)
         if not prior.any():
             return self.view
         region = segment_deformable(image, prior, colours=self.colours)
@@ -66,12 +82,6 @@ class DeformableRegion:
 
     def _shifted(self, shift_px: np.ndarray) -> np.ndarray:
         return _translated(self.view.mask.astype(np.uint8), shift_px) > 0
-
-    def _colour_share(self, image: np.ndarray, mask: np.ndarray) -> float:
-        pixels = image[mask]
-        if len(pixels) == 0:
-            return 0.0
-        return float(np.mean(near_colours(pixels, self.colours, SegmentParams().colour_tolerance)))
 
 
 class RegionTracking:

@@ -90,3 +90,48 @@ def segment_deformable(image: np.ndarray, prior_mask: np.ndarray,
     region = np.zeros(prior_mask.shape, bool)
     region[top:bottom, left:right] = cut
     return region
+
+
+def colour_labels(image: np.ndarray, colours: np.ndarray, tolerance: float) -> np.ndarray:
+    """Each pixel's nearest reference colour (index into ``colours``), −1 where none lies within
+    ``tolerance`` (L1 over RGB)."""
+    distance = np.abs(image.astype(np.float32)[..., None, :] - colours).sum(-1)
+    nearest = distance.argmin(axis=-1)
+    return np.where(distance.min(axis=-1) <= tolerance, nearest, -1)
+
+
+def best_label_match_shift(image: np.ndarray, mask: np.ndarray, expected_labels: np.ndarray,
+                           colours: np.ndarray, tolerance: float, radius_px: int,
+                           centre_shift_px: np.ndarray = np.zeros(2)) -> tuple[np.ndarray, float]:
+    """The shift (dx, dy) [px] within ±radius_px of ``centre_shift_px`` that moves ``mask`` onto
+    the image where most of its pixels show the reference colour they are expected to
+    (``expected_labels``: colour_labels of the region's expected appearance), and that share.
+    Where the colours lie matters, not only which: a white hand has no yolk in its middle.
+    Ties go to the shift nearest the centre."""
+    rows, cols = np.nonzero(mask)
+    top, bottom, left, right = rows.min(), rows.max() + 1, cols.min(), cols.max() + 1
+    height, width = mask.shape
+    centre_u, centre_v = (int(round(c)) for c in centre_shift_px)
+    crop_top, crop_left = max(top + centre_v - radius_px, 0), max(left + centre_u - radius_px, 0)
+    crop_bottom = min(bottom + centre_v + radius_px, height)
+    crop_right = min(right + centre_u + radius_px, width)
+    if crop_bottom - crop_top < bottom - top or crop_right - crop_left < right - left:
+        return np.asarray(centre_shift_px, float), 0.0  # the search window left the image
+    labels = colour_labels(image[crop_top:crop_bottom, crop_left:crop_right], colours, tolerance)
+    window_mask, window_labels = mask[top:bottom, left:right], expected_labels[top:bottom, left:right]
+    agreeing = None
+    for k in range(len(colours)):
+        kernel = (window_mask & (window_labels == k)).astype(np.float32)
+        if not kernel.any():
+            continue
+        # TM_CCORR: at each placement, how many of the mask's colour-k pixels land on colour k.
+        counts = cv2.matchTemplate((labels == k).astype(np.float32), kernel, cv2.TM_CCORR)
+        agreeing = counts if agreeing is None else agreeing + counts
+    if agreeing is None:
+        return np.asarray(centre_shift_px, float), 0.0
+    share = agreeing / float(np.count_nonzero(window_mask))
+    shift_v, shift_u = np.mgrid[0:share.shape[0], 0:share.shape[1]]
+    shift_v, shift_u = shift_v + crop_top - top, shift_u + crop_left - left
+    distance = (shift_u - centre_u) ** 2 + (shift_v - centre_v) ** 2
+    best = np.lexsort((distance.ravel(), -np.round(share.ravel(), 4)))[0]
+    return np.array([shift_u.ravel()[best], shift_v.ravel()[best]], float), float(share.ravel()[best])

@@ -40,3 +40,20 @@ def test_cut_follows_the_egg_when_nothing_of_its_colour_touches_it():
     region = DeformableRegion(template).step(frame_with_egg(hand=False), []).mask
     iou = (region & template.mask).sum() / (region | template.mask).sum()
     assert iou > 0.9
+
+
+def egg_with_yolk(centre_uv) -> np.ndarray:
+    rows, cols = np.mgrid[0:120, 0:160]
+    image = np.full((120, 160, 3), PAN_RGB, np.uint8)
+    u, v = centre_uv
+    image[(cols - u) ** 2 + (rows - v) ** 2 <= 14 ** 2] = EGG_RGB
+    image[(cols - u) ** 2 + (rows - v) ** 2 <= 5 ** 2] = (240, 170, 20)
+    return image
+
+
+def test_egg_that_slid_further_than_the_cut_reaches_is_found_again():
+    """16 px in a frame, as off a tipped blade: beyond the trimap's margin, within the search."""
+    first = egg_with_yolk((60, 60))
+    template = ObjectView(mask=np.any(first != PAN_RGB, axis=-1), appearance=first)
+    region = DeformableRegion(template).step(egg_with_yolk((76, 54)), []).mask
+    np.testing.assert_allclose(np.argwhere(region).mean(0)[::-1], [76, 54], atol=1.0)

@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from perception.segment import reference_colours, segment_deformable, trimap
+from perception.segment import (best_label_match_shift, colour_labels, reference_colours,
+                               segment_deformable, trimap)
 from sims.scenes.egg_spatula import EggSpatulaScene, sample_params
 from skills.skill import SkillStatus
 
@@ -73,3 +74,29 @@ def test_sure_foreground_stays_inside_the_prior():
 def test_empty_prior_is_refused():
     with pytest.raises(ValueError, match="prior_mask is empty"):
         segment_deformable(np.zeros((20, 20, 3), np.uint8), np.zeros((20, 20), bool))
+
+
+def synthetic_egg(centre_uv, hand: bool) -> np.ndarray:
+    rows, cols = np.mgrid[0:120, 0:160]
+    image = np.full((120, 160, 3), (40, 40, 45), np.uint8)  # the pan
+    if hand:  # a white hand where the egg was
+        image[45:75, 45:75] = (235, 235, 225)
+    u, v = centre_uv
+    image[(cols - u) ** 2 + (rows - v) ** 2 <= 14 ** 2] = (235, 235, 225)
+    image[(cols - u) ** 2 + (rows - v) ** 2 <= 5 ** 2] = (240, 170, 20)  # the yolk
+    return image
+
+
+def test_search_finds_the_moved_egg_not_the_white_hand_where_it_was():
+    template = synthetic_egg((60, 60), hand=False)
+    mask = np.any(template != (40, 40, 45), axis=-1)
+    colours = reference_colours(template, mask)
+    expected = colour_labels(template, colours, 120.0)
+    moved = synthetic_egg((72, 55), hand=True)
+    shift, share = best_label_match_shift(moved, mask, expected, colours, 120.0, radius_px=24)
+    np.testing.assert_allclose(shift, [12, -5])
+    assert share > 0.95
+    # from a centre far off, the search still ends within its own window
+    shift, _ = best_label_match_shift(moved, mask, expected, colours, 120.0, radius_px=4,
+                                      centre_shift_px=np.array([-20.0, 0.0]))
+    assert np.all(np.abs(shift - [-20, 0]) <= 4)
