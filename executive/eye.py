@@ -103,13 +103,12 @@ class Eye:
         return Observation(result.relation, result, delta_m, delta_norm,
                            self._save(frame, view_a, view_b, result, title))
 
-    def rendered_delta_m(self, region_a: str, region_b: str, delta: DeltaSpec) -> np.ndarray | None:
-        """Evaluation only: δ as the regions rendered by the simulator give it (None when the step
-        measures no δ or a region is out of view) — what a tracked δ is scored against."""
-        views = [self.station.template(*self.regions[region]) for region in (region_a, region_b)]
-        if not delta.components or not all(view.mask.any() for view in views):
+    def delta_m(self, view_a: ObjectView, view_b: ObjectView, delta: DeltaSpec) -> np.ndarray | None:
+        """δ between two regions as the step measures it; None when it measures none or a region
+        is out of view. (The runner scores a tracked δ with it on the rendered regions.)"""
+        if not delta.components or not (view_a.mask.any() and view_b.mask.any()):
             return None
-        return self._delta(*views, delta)[0]
+        return self._delta(view_a, view_b, delta)[0]
 
     def centroids_on_plane(self, region_a: str, region_b: str, plane_z_m: float) -> np.ndarray:
         """Both regions' centroids on the plane z = plane_z_m, as a 2x3 array [m, world]."""

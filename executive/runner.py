@@ -116,9 +116,13 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
                         frames.append(event["frame"])
                     if event["relation"] not in ("accompanied", "left_behind"):
                         (object_a, links_a), (object_b, links_b) = (entry.regions[r] for r in event["pair"])
-                        truth = scene.station.true_relation(object_a, object_b, links_a=links_a, links_b=links_b)
+                        # Rendered once, for both the true relation and the true δ.
+                        templates = (scene.station.template(object_a, links_a),
+                                     scene.station.template(object_b, links_b))
+                        truth = scene.station.true_relation(object_a, object_b, links_a=links_a, links_b=links_b,
+                                                            templates=templates)
                         event["ground_truth"] = {"relation": None if truth is None else truth.value}
-                        true_delta = context.eye.rendered_delta_m(*event["pair"], steps_by_id[event["step"]].delta)
+                        true_delta = context.eye.delta_m(*templates, steps_by_id[event["step"]].delta)
                         if true_delta is not None:
                             event["ground_truth"]["delta_m"] = true_delta.tolist()
                     checks.append(event)

@@ -190,11 +190,14 @@ class Station:
 
     def true_relation(self, name_a: str, name_b: str, frame: Frame | None = None,
                       links_a: tuple[int, ...] | None = None,
-                      links_b: tuple[int, ...] | None = None) -> Relation | None:
+                      links_b: tuple[int, ...] | None = None,
+                      templates: tuple[ObjectView, ObjectView] | None = None) -> Relation | None:
         """The occlusion relation the renderer shows (None: a third body hides the overlap);
-        ``links_*`` make an object's region those links only, as in ``template``."""
+        ``links_*`` make an object's region those links only, as in ``template``; ``templates``:
+        both objects' templates when the caller has rendered them already."""
         frame = frame if frame is not None else self.render()
-        mask_a, mask_b = self.template(name_a, links_a).mask, self.template(name_b, links_b).mask
+        view_a, view_b = templates or (self.template(name_a, links_a), self.template(name_b, links_b))
+        mask_a, mask_b = view_a.mask, view_b.mask
         return true_relation(frame.body_id, self.body(name_a), mask_a, self.body(name_b), mask_b,
                              link_image=frame.link_index, links_a=links_a, links_b=links_b)
 
