@@ -91,23 +91,28 @@ def render_alone(client_id: int, camera: CameraSpec, body_id: int, light: Light 
                  links: tuple[int, ...] | None = None) -> ObjectView:
     """The body's template: its appearance and whole (amodal) mask with every other body hidden.
 
-    links: only these links' pixels form the mask (−1 is the base); None: the whole body.
-    Other bodies are hidden by a transparent colour and restored after, so physics is untouched.
+    links: only these links form the template (−1 is the base), the body's other links hidden
+    too, so a link's region includes what its own body covers of it; None: the whole body.
+    What is hidden gets a transparent colour, restored after, so physics is untouched.
     """
-    hidden = []
-    for other in range(pybullet.getNumBodies(physicsClientId=client_id)):
-        other_id = pybullet.getBodyUniqueId(other, physicsClientId=client_id)
-        if other_id == body_id:
-            continue
-        for shape in pybullet.getVisualShapeData(other_id, physicsClientId=client_id):
-            hidden.append((other_id, shape[1], shape[7]))
-            pybullet.changeVisualShape(other_id, shape[1], rgbaColor=(*shape[7][:3], 0.0),
+    hidden, colours = [], {}
+    for index in range(pybullet.getNumBodies(physicsClientId=client_id)):
+        each_id = pybullet.getBodyUniqueId(index, physicsClientId=client_id)
+        for shape in pybullet.getVisualShapeData(each_id, physicsClientId=client_id):
+            # PyBullet restores one colour per link: a link of two would come back in one.
+            if colours.setdefault((each_id, shape[1]), shape[7]) != shape[7]:
+                raise ValueError(f"body {each_id} link {shape[1]} has visual shapes of several colours; "
+                                 f"give each colour a link of its own (sims.parts.add_compound does)")
+            if each_id == body_id and (links is None or shape[1] in links):
+                continue
+            hidden.append((each_id, shape[1], shape[7]))
+            pybullet.changeVisualShape(each_id, shape[1], rgbaColor=(*shape[7][:3], 0.0),
                                        physicsClientId=client_id)
     try:
         frame = render(client_id, camera, light)
     finally:
-        for other_id, link, rgba in hidden:
-            pybullet.changeVisualShape(other_id, link, rgbaColor=rgba, physicsClientId=client_id)
+        for each_id, link, rgba in hidden:
+            pybullet.changeVisualShape(each_id, link, rgbaColor=rgba, physicsClientId=client_id)
     mask = frame.body_id == body_id
     if links is not None:
         mask &= np.isin(frame.link_index, links)

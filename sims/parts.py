@@ -88,7 +88,11 @@ def cylinder(radius_m, length_m, position, rgba=(0.8, 0.8, 0.8, 1.0),
 def add_compound(client: int, colliding: list[Piece], visible: list[Piece], mass_kg: float,
                  position, orientation_xyzw=(0.0, 0.0, 0.0, 1.0), friction: float = 0.5) -> int:
     """One rigid body of several primitives; ``visible`` may be coarser than ``colliding``
-    (at most 16 pieces)."""
+    (at most 16 pieces). Visible pieces of another colour than the first are drawn by
+    fixed links of their own, one per colour: PyBullet keeps one colour per link once
+    any colour is changed (as ``sims.camera.render_alone`` does to hide bodies), so a
+    two-coloured link — a lid with a black knob — would come back in one colour. (Each such
+    link weighs 1 g, as the egg's yolk link does.)"""
     if len(visible) > _MAX_VISUAL_SHAPES:
         raise ValueError(f"at most {_MAX_VISUAL_SHAPES} visible pieces, got {len(visible)}")
 
@@ -96,15 +100,28 @@ def add_compound(client: int, colliding: list[Piece], visible: list[Piece], mass
         return {"shapeTypes": [p.kind for p in pieces], "radii": [p.radius_m for p in pieces],
                 "lengths": [p.length_m for p in pieces], "halfExtents": [list(p.half_extents) for p in pieces]}
 
+    def visual_shape(pieces: list[Piece]) -> int:
+        return pybullet.createVisualShapeArray(
+            **arrays(pieces), visualFramePositions=[list(p.position) for p in pieces],
+            visualFrameOrientations=[list(p.orientation_xyzw) for p in pieces],
+            rgbaColors=[list(p.rgba) for p in pieces], physicsClientId=client)
+
     collision = pybullet.createCollisionShapeArray(
         **arrays(colliding), collisionFramePositions=[list(p.position) for p in colliding],
         collisionFrameOrientations=[list(p.orientation_xyzw) for p in colliding], physicsClientId=client)
-    visual = pybullet.createVisualShapeArray(
-        **arrays(visible), visualFramePositions=[list(p.position) for p in visible],
-        visualFrameOrientations=[list(p.orientation_xyzw) for p in visible],
-        rgbaColors=[list(p.rgba) for p in visible], physicsClientId=client)
-    body = pybullet.createMultiBody(mass_kg, collision, visual, position, orientation_xyzw,
-                                    physicsClientId=client)
+    by_colour: dict[tuple[float, ...], list[Piece]] = {}
+    for piece in visible:
+        by_colour.setdefault(tuple(piece.rgba), []).append(piece)
+    base, *others = by_colour.values()
+    count = len(others)
+    body = pybullet.createMultiBody(
+        mass_kg, collision, visual_shape(base), position, orientation_xyzw,
+        linkMasses=[0.001] * count, linkCollisionShapeIndices=[-1] * count,
+        linkVisualShapeIndices=[visual_shape(pieces) for pieces in others],
+        linkPositions=[(0, 0, 0)] * count, linkOrientations=[(0, 0, 0, 1)] * count,
+        linkInertialFramePositions=[(0, 0, 0)] * count, linkInertialFrameOrientations=[(0, 0, 0, 1)] * count,
+        linkParentIndices=[0] * count, linkJointTypes=[pybullet.JOINT_FIXED] * count,
+        linkJointAxis=[(0, 0, 1)] * count, physicsClientId=client)
     return _finish(client, body, friction)
 
 

@@ -6,6 +6,7 @@ import pytest
 
 from perception.misalignment import Plane, pixel_to_plane_world, region_centroid_px
 from sims.camera import CameraSpec, render, render_alone
+from sims.parts import add_compound, cylinder
 
 CAMERA = CameraSpec(width_px=160, height_px=120, eye_world=(0.05, -0.1, 0.7))
 
@@ -51,3 +52,42 @@ def test_template_alone_is_amodal_and_leaves_colours_as_they_were(client):
     assert np.all(template.appearance[hidden_under_high, 1] > 100)  # green where high was
     after = render(client, CAMERA)
     np.testing.assert_array_equal(before.rgb, after.rgb)
+
+
+def test_link_template_includes_what_the_bodys_other_links_cover_of_it(client):
+    low = pybullet.createVisualShape(pybullet.GEOM_BOX, halfExtents=(0.05, 0.05, 0.001), rgbaColor=(0, 1, 0, 1),
+                                     physicsClientId=client)
+    high = pybullet.createVisualShape(pybullet.GEOM_BOX, halfExtents=(0.02, 0.02, 0.001), rgbaColor=(0, 0, 1, 1),
+                                      physicsClientId=client)
+    body = pybullet.createMultiBody(
+        0.0, -1, low, (0, 0, 0), linkMasses=[0.0], linkCollisionShapeIndices=[-1], linkVisualShapeIndices=[high],
+        linkPositions=[(0, 0, 0.01)], linkOrientations=[(0, 0, 0, 1)], linkInertialFramePositions=[(0, 0, 0)],
+        linkInertialFrameOrientations=[(0, 0, 0, 1)], linkParentIndices=[0], linkJointTypes=[pybullet.JOINT_FIXED],
+        linkJointAxis=[(0, 0, 1)], physicsClientId=client)
+    before = render(client, CAMERA)
+    base = render_alone(client, CAMERA, body, links=(-1,))
+    under_the_link = (before.body_id == body) & (before.link_index == 0)
+    assert under_the_link.sum() > 20 and base.mask[under_the_link].all()
+    np.testing.assert_array_equal(before.rgb, render(client, CAMERA).rgb)
+
+
+def test_templates_leave_a_two_coloured_compound_as_it_was(client):
+    lid = add_compound(client, [cylinder(0.04, 0.005, (0, 0, 0))],
+                       [cylinder(0.04, 0.005, (0, 0, 0), (0.85, 0.85, 0.3, 1.0)),
+                        cylinder(0.01, 0.01, (0, 0, 0.005), (0.1, 0.1, 0.1, 1.0))], 0.3, (0.0, 0.0, 0.0))
+    pot = add_box(client, (0.02, 0.02, 0.001), (0.08, 0.0, 0.0), (1, 0, 0, 1))
+    before = render(client, CAMERA)
+    render_alone(client, CAMERA, pot)
+    after = render(client, CAMERA)
+    assert (before.body_id == lid).sum() > 100
+    np.testing.assert_array_equal(before.rgb, after.rgb)
+
+
+def test_a_link_drawn_in_several_colours_is_refused(client):
+    shapes = pybullet.createVisualShapeArray(
+        [pybullet.GEOM_BOX, pybullet.GEOM_BOX], halfExtents=[[0.02, 0.02, 0.001], [0.01, 0.01, 0.002]],
+        rgbaColors=[[1, 0, 0, 1], [0, 0, 0, 1]], physicsClientId=client)
+    two_coloured = pybullet.createMultiBody(0.0, -1, shapes, (0, 0, 0), physicsClientId=client)
+    other = add_box(client, (0.02, 0.02, 0.001), (0.08, 0.0, 0.0), (0, 1, 0, 1))
+    with pytest.raises(ValueError, match=f"body {two_coloured} link -1 has visual shapes of several colours"):
+        render_alone(client, CAMERA, other)
