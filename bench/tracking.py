@@ -6,7 +6,10 @@ Sequences are recorded from the scenes, a frame every 0.1 s while a skill moves 
 a hand (the file sliding into the folder past the other hand, the spatula's blade through a
 scoop and a lift, the lid carried onto the pot). Ground truth per frame: the object's amodal
 region, rendered alone. Ours gets the region and pose at t = 0 and the hand's motion from the
-joint encoders (Eq. 1); OpenCV's trackers get the t = 0 bounding box (MIL here; KCF and CSRT
+joint encoders (Eq. 1), and runs as the executive does: the object's partner in the pair (the
+folder, the egg, the pot) is followed too, and the hierarchy estimate between the two says
+what each hides of the other at the next frame (the non-shielded rule); frames per second time
+the object's own tracker. OpenCV's trackers get the t = 0 bounding box (MIL here; KCF and CSRT
 need opencv-contrib, which must live in an environment of its own: ``--save DIR`` writes the
 sequences for ``bench/opencv_trackers.py``). Scores: IoU of the region (ours) and of the
 bounding box (all), centre error [px], frames per second of the tracking alone. The last line
@@ -27,36 +30,45 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from opencv_trackers import available_trackers, bbox, box_iou, run_tracker  # noqa: E402  (a sibling)
 
+from executive.tracking import RESTING_TRACKER, DeformableRegion, carrier_shift_px  # noqa: E402
+from perception.hierarchy import HierarchyParams, estimate_hierarchy  # noqa: E402
 from perception.tracker import PlanarTracker, TrackerParams  # noqa: E402
 from sims.scenes import SCENES  # noqa: E402
 from skills.skill import SkillStatus  # noqa: E402
 
 FRAME_EVERY_S = 0.1
-SEQUENCES = {  # name: (scene, skill, Θ, tracked object, links)
-    "file_sliding_into_folder": ("file_folder", "insert", -6.0, "file", None),
-    "blade_scoop_and_lift": ("egg_spatula", "scoop", -0.1, "spatula", (-1,)),
-    "lid_onto_pot": ("lid_on_pan", "place_lid", (0.0, 0.0), "lid", None),
+SEQUENCES = {  # name: (scene, skill, Θ, tracked object, links, its partner in the pair)
+    "file_sliding_into_folder": ("file_folder", "insert", -6.0, "file", None, "folder"),
+    "blade_scoop_and_lift": ("egg_spatula", "scoop", -0.1, "spatula", (-1,), "egg"),
+    "lid_onto_pot": ("lid_on_pan", "place_lid", (0.0, 0.0), "lid", None, "pot"),
 }
 
 
 def record(name: str, seed: int) -> dict:
-    scene_name, skill_name, theta, obj, links = SEQUENCES[name]
+    scene_name, skill_name, theta, obj, links, partner = SEQUENCES[name]
     entry = SCENES[scene_name]
     scene = entry.build(entry.sample_params(np.random.default_rng(seed)))
     station = scene.station
     arm = next(a for a in station.arms.values() if a.held_object() == obj)
+    partner_arm = next((a for a in station.arms.values() if a.held_object() == partner), None)
     every = max(1, round(FRAME_EVERY_S / station.control_period_s))
-    frames, truths, tools = [], [], []
+    frames, truths, tools, partner_tools = [], [], [], []
+
+    def tool_pose(holding):
+        return holding.kinematics.transform_tool_to_world(holding.joint_positions_rad()).homogeneous
 
     def keep():
         frames.append(station.render().rgb)
         truths.append(station.template(obj, links).mask)
-        tools.append(arm.kinematics.transform_tool_to_world(arm.joint_positions_rad()).homogeneous)
+        tools.append(tool_pose(arm))
+        partner_tools.append(None if partner_arm is None else tool_pose(partner_arm))
 
     try:
         keep()
         first = station.template(obj, links)
         pose = station.transform_object_to_world(obj)
+        partner_first = station.template(partner)
+        partner_pose = station.transform_object_to_world(partner)
         skills = [scene.skill(skill_name, theta)] + ([scene.skill("lift", 0.08)] if skill_name == "scoop" else [])
         for skill in skills:
             skill.start()
@@ -67,20 +79,41 @@ def record(name: str, seed: int) -> dict:
                 if step % every == 0:
                     keep()
         return {"frames": frames, "truths": truths, "tools": tools, "first": first, "pose": pose,
-                "camera": station.spec.camera.pinhole()}
+                "camera": station.spec.camera.pinhole(), "partner_first": partner_first,
+                "partner_pose": partner_pose, "partner_tools": partner_tools,
+                "partner_deformable": partner in entry.deformable}
     finally:
         station.close()
 
 
 def ours(sequence: dict, params: TrackerParams, seed: int) -> dict:
-    tracker = PlanarTracker(sequence["camera"], sequence["first"], sequence["pose"], np.random.default_rng(seed), params)
+    rng = np.random.default_rng(seed)
+    camera = sequence["camera"]
+    tracker = PlanarTracker(camera, sequence["first"], sequence["pose"], rng, params)
+    partner_tools = sequence["partner_tools"]
+    if sequence["partner_deformable"]:
+        partner = DeformableRegion(sequence["partner_first"])
+    else:
+        partner = PlanarTracker(camera, sequence["partner_first"], sequence["partner_pose"], rng,
+                                params if partner_tools[0] is not None else RESTING_TRACKER)
     ious, box_ious, errors, seconds = [], [], [], 0.0
-    tools = sequence["tools"]
+    tools, hidden, hidden_partner = sequence["tools"], None, None
     for index in range(1, len(sequence["frames"])):
+        image = sequence["frames"][index]
         motion = tools[index] @ np.linalg.inv(tools[index - 1])
+        before = tracker.estimate.view.mask
         start = time.perf_counter()
-        region = tracker.step(sequence["frames"][index], motion).view.mask
+        region = tracker.step(image, motion, hidden).view.mask
         seconds += time.perf_counter() - start
+        if isinstance(partner, DeformableRegion):
+            shift = carrier_shift_px(partner.view.mask, before, region)
+            partner_view = partner.step(image, [] if shift is None else [shift])
+        else:
+            partner_motion = None if partner_tools[index] is None else \
+                partner_tools[index] @ np.linalg.inv(partner_tools[index - 1])
+            partner_view = partner.step(image, partner_motion, hidden_partner).view
+        hidden, hidden_partner = estimate_hierarchy(image, tracker.estimate.view, partner_view,
+                                                    HierarchyParams()).hidden_masks(region.shape)
         truth = sequence["truths"][index]
         ious.append((region & truth).sum() / max((region | truth).sum(), 1))
         box_ious.append(box_iou(bbox(region), bbox(truth)))

@@ -15,7 +15,7 @@ import numpy as np
 
 from executive.specs import DeltaSpec
 from executive.tracking import RegionTracking
-from perception.hierarchy import (HierarchyParams, HierarchyResult, ObjectView, PixelLabel, Relation,
+from perception.hierarchy import (HierarchyParams, HierarchyResult, ObjectView, Relation,
                                   estimate_hierarchy)
 from perception.misalignment import Plane, misalignment_m, region_centroid_px, pixel_to_plane_world
 from perception.overlay import check_picture, write_png
@@ -81,10 +81,8 @@ class Eye:
             view_a, view_b = self.view(region_a), self.view(region_b)
             if not view_a.mask.any() or not view_b.mask.any():
                 continue
-            labels = estimate_hierarchy(image, view_a, view_b, self.params).label_image(image.shape[:2])
-            covered = labels == PixelLabel.NEITHER
-            for region, covering in ((region_a, PixelLabel.VOTE_B), (region_b, PixelLabel.VOTE_A)):
-                mask = covered | (labels == covering)
+            covered = estimate_hierarchy(image, view_a, view_b, self.params).hidden_masks(image.shape[:2])
+            for region, mask in zip((region_a, region_b), covered):
                 hidden[region] = hidden[region] | mask if region in hidden else mask
         return hidden
 

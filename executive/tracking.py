@@ -140,9 +140,13 @@ class RegionTracking:
     def _carrier_shifts_px(self, before: dict[str, np.ndarray], name: str,
                            carriers: list[str]) -> list[np.ndarray]:
         """(dx, dy) of each held region the deformable one lay on, since the last frame."""
-        shifts = []
-        for carrier in carriers:
-            now = self.view(carrier).mask
-            if np.count_nonzero(before[name] & before[carrier]) and now.any():
-                shifts.append((np.argwhere(now).mean(0) - np.argwhere(before[carrier]).mean(0))[::-1])
-        return shifts
+        shifts = [carrier_shift_px(before[name], before[carrier], self.view(carrier).mask) for carrier in carriers]
+        return [shift for shift in shifts if shift is not None]
+
+
+def carrier_shift_px(region: np.ndarray, carrier_before: np.ndarray, carrier_now: np.ndarray) -> np.ndarray | None:
+    """(dx, dy) [px] the carrier's centroid moved since the last frame, when ``region`` (a
+    deformable object's last mask) lay on it then; None when it did not, or the carrier left."""
+    if not np.count_nonzero(region & carrier_before) or not carrier_now.any():
+        return None
+    return (np.argwhere(carrier_now).mean(0) - np.argwhere(carrier_before).mean(0))[::-1]

@@ -179,6 +179,13 @@ class HierarchyResult:
             full[y0:y0 + self.labels.shape[0], x0:x0 + self.labels.shape[1]] = self.labels
         return full
 
+    def hidden_masks(self, shape_hw: tuple[int, int]) -> tuple[np.ndarray, np.ndarray]:
+        """Where A is covered (B seen there, or neither) and where B is (A seen, or neither):
+        two HxW bool masks, for the tracker's non-shielded rule at the next frame."""
+        labels = self.label_image(shape_hw)
+        neither = labels == PixelLabel.NEITHER
+        return neither | (labels == PixelLabel.VOTE_B), neither | (labels == PixelLabel.VOTE_A)
+
 
 _IGNORED_LABELS = (PixelLabel.BOUNDARY, PixelLabel.ALIKE, PixelLabel.NEITHER, PixelLabel.AMBIGUOUS,
                    PixelLabel.INCOHERENT)

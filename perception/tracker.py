@@ -4,18 +4,30 @@ State: the object's pose in the world, T_object_to_world (4x4). A planar object'
 at pose T is its template (region and colours at t = 0, pose T0) carried by the homography the
 plane induces between T0 and T, seen through the pinhole camera.
 
-    motion (Eq. 1):     T_t⁽ᵏ⁾ = exp(n⁽ᵏ⁾) · ΔT_t · T_{t−1}⁽ᵏ⁾     ΔT_t: the holding hand's motion
-                                                                 over the frame [world], identity
-                                                                 for an object lying still;
-                                                                 n⁽ᵏ⁾ ~ N(0, diag(σ_v², σ_ω²))
+    motion (Eq. 1):     T_t⁽ᵏ⁾ = exp(n⁽ᵏ⁾) · ΔT_t^{s⁽ᵏ⁾} · T_{t−1}⁽ᵏ⁾    ΔT_t: the holding hand's
+                                                                 motion over the frame [world],
+                                                                 identity for an object lying
+                                                                 still; n⁽ᵏ⁾ ~ N(0, diag(σ_v², σ_ω²))
+        s⁽ᵏ⁾ ∈ [0, 1], the share of the hand's motion the object follows (ΔT^s: its origin moved
+        s of the way the hand carries it, turned s of the hand's turn). A grasp slips — a file
+        whose edge is stopped by the folder's lip stays while the hand slides on over it — so each
+        particle carries its own s: kept from frame to frame, or with probability
+        ``grip_change_probability`` drawn anew, 1 (held firm) or uniform in [0, 1] (slipping)
+        with even odds. Without it the hand's motion carries every particle away from a stopped
+        object faster than the noise can bring any back.
     likelihood (Eq. 6): E = Ec^Cc · Ee
         Ee (Eq. 3–4) = 1 / (1 + exp(−Ge · (−D_ch + Ce))),  D_ch = mean distance [px] from the
                         particle's boundary pixels to the image's edges (one distance transform)
         Ec (Eq. 5)   = 1 − |R_c Δ R_e| / |R_e|, on samples of a band along the boundary: R_e the
                         band inside the particle's region, R_c where the image has the target's
                         colour (inside and out)
-    non-shielded:       samples that fall where the object was hidden at the previous frame (the
-                        caller's ``hidden`` mask, from the last hierarchy estimate) are not scored.
+    non-shielded:       samples of the template that were hidden at the previous frame are not
+                        scored: the caller's ``hidden`` mask (from the last hierarchy estimate)
+                        grown by ``shield_margin_px`` — the estimate leaves the regions' own
+                        boundaries unlabelled, and those are where the samples lie — looked up
+                        both where the sample falls now (a still occluder: the front sheet) and
+                        where it fell at the last estimate (the hidden part moving with the object:
+                        a file sliding under the sheet hides more of itself each frame).
 
 Everything is numpy and OpenCV on arrays; randomness comes from the Generator passed in.
 """
@@ -37,24 +49,33 @@ class TrackerParams:
     noise per frame. edge_gain (Ge) [1/px], edge_offset_px (Ce), colour_power (Cc): Eq. 4 and 6.
     band_px: how far inside and outside the boundary colour is sampled [px]. colour_tolerance:
     L1 over RGB within which a pixel has the target's colour. canny_low/high: edge thresholds.
-    max_points: boundary and band samples kept per frame (spread evenly)."""
+    max_points: boundary and band samples kept per frame (spread evenly). grip_change_probability:
+    per frame, how likely a particle's share s of the hand's motion is drawn anew (motion model).
+    shield_margin_px: how far past the hidden pixels the template counts as shielded [px]."""
 
     particles: int = 200
     translation_sigma_m: tuple[float, float, float] = (0.002, 0.002, 0.0005)
     rotation_sigma_rad: tuple[float, float, float] = (0.002, 0.002, 0.01)
-    edge_gain: float = 1.0
+    edge_gain: float = 2.0
     edge_offset_px: float = 3.0
-    colour_power: float = 2.0
+    colour_power: float = 6.0
     band_px: int = 3
     colour_tolerance: float = 90.0
     canny_low: int = 40
     canny_high: int = 120
     max_points: int = 240
+    grip_change_probability: float = 0.5
+    firm_grip_probability: float = 0.5
+    shield_margin_px: int = 3
 
     def __post_init__(self) -> None:
-        if self.particles < 1 or self.max_points < 8 or self.band_px < 1:
-            raise ValueError(f"TrackerParams needs particles >= 1, max_points >= 8, band_px >= 1; got "
-                             f"{self.particles}, {self.max_points}, {self.band_px}")
+        if self.particles < 1 or self.max_points < 8 or self.band_px < 1 or self.shield_margin_px < 0:
+            raise ValueError(f"TrackerParams needs particles >= 1, max_points >= 8, band_px >= 1, "
+                             f"shield_margin_px >= 0; got {self.particles}, {self.max_points}, "
+                             f"{self.band_px}, {self.shield_margin_px}")
+        for name in ("grip_change_probability", "firm_grip_probability"):
+            if not 0.0 <= getattr(self, name) <= 1.0:
+                raise ValueError(f"{name} is a probability, in [0, 1]; got {getattr(self, name)}")
 
 
 @dataclass(frozen=True)
@@ -79,6 +100,15 @@ def _rotation(axis_angle: np.ndarray) -> np.ndarray:
                      np.stack([-y, x, zero], -1)], -2)
     angle = angle[..., None]
     return np.eye(3) + np.sin(angle) * skew + (1 - np.cos(angle)) * skew @ skew
+
+
+def _axis_angle(rotation: np.ndarray) -> np.ndarray:
+    """The axis-angle vector (3,) of a rotation matrix turning less than π (one frame's turn of a
+    hand): the inverse of ``_rotation``."""
+    angle = np.arccos(np.clip((np.trace(rotation) - 1.0) / 2.0, -1.0, 1.0))
+    axis = np.array([rotation[2, 1] - rotation[1, 2], rotation[0, 2] - rotation[2, 0], rotation[1, 0] - rotation[0, 1]])
+    sine = np.sin(angle)
+    return axis * (angle / (2.0 * sine)) if sine > 1e-9 else axis / 2.0
 
 
 def project(camera: PinholeCamera, points_world: np.ndarray) -> np.ndarray:
@@ -114,6 +144,7 @@ class PlanarTracker:
         self.template = initial
         self.initial_pose = np.asarray(initial_pose, float)
         self.particles = np.repeat(self.initial_pose[None], params.particles, axis=0)
+        self.follow_share = np.ones(params.particles)
         self.weights = np.full(params.particles, 1.0 / params.particles)
         mask_u8 = initial.mask.astype(np.uint8)
         boundary_px, inner_px, outer_px = _band_samples(mask_u8, params.band_px, params.max_points)
@@ -138,8 +169,11 @@ class PlanarTracker:
         the image, resample. ``hidden``: HxW bool, where the object was covered last frame."""
         params = self.params
         if hand_motion_world is not None:
-            self.particles = np.asarray(hand_motion_world, float)[None] @ self.particles
+            self.particles = self._follow(np.asarray(hand_motion_world, float))
         self.particles = self._perturb(self.particles)
+        if hidden is not None and params.shield_margin_px:
+            size = 2 * params.shield_margin_px + 1
+            hidden = cv2.dilate(hidden.astype(np.uint8), np.ones((size, size), np.uint8)) > 0
         likelihood = self._likelihood(image, self.particles, hidden)
         weights = self.weights * likelihood
         total = weights.sum()
@@ -152,6 +186,21 @@ class PlanarTracker:
         return self.estimate
 
     # --- internals -----------------------------------------------------------------------------
+    def _follow(self, hand_motion_world: np.ndarray) -> np.ndarray:
+        """Each particle moved by its share s of the hand's motion; some shares drawn anew."""
+        count = len(self.particles)
+        redrawn = self.rng.random(count) < self.params.grip_change_probability
+        firm = self.rng.random(count) < self.params.firm_grip_probability
+        fresh = np.where(firm, 1.0, self.rng.random(count))
+        self.follow_share = np.where(redrawn, fresh, self.follow_share)
+        share = self.follow_share[:, None]
+        origins = self.particles[:, :3, 3]
+        carried = origins @ hand_motion_world[:3, :3].T + hand_motion_world[:3, 3]
+        moved = self.particles.copy()
+        moved[:, :3, 3] = origins + share * (carried - origins)
+        moved[:, :3, :3] = _rotation(share * _axis_angle(hand_motion_world[:3, :3])[None]) @ self.particles[:, :3, :3]
+        return moved
+
     def _perturb(self, poses: np.ndarray) -> np.ndarray:
         count = len(poses)
         noise = np.zeros((count, 4, 4))
@@ -177,22 +226,29 @@ class PlanarTracker:
         # Capped: with no edge at all the transform is ~FLT_MAX, and 100 px is as bad as any.
         distance = np.minimum(cv2.distanceTransform(255 - edges, cv2.DIST_L2, 3), 100.0)
 
-        def lookup(pixels: np.ndarray):
+        def pixel_indices(pixels: np.ndarray):
             u = np.clip(np.rint(pixels[..., 0]).astype(int), 0, width - 1)
             v = np.clip(np.rint(pixels[..., 1]).astype(int), 0, height - 1)
-            inside = (pixels[..., 0] >= 0) & (pixels[..., 0] < width) & (pixels[..., 1] >= 0) & (pixels[..., 1] < height)
-            usable = inside if hidden is None else inside & ~hidden[v, u]
-            return u, v, usable
+            return u, v
 
-        u, v, usable = lookup(self._pixels(poses, self._points["boundary"]))
+        def lookup(samples: str):
+            pixels = self._pixels(poses, self._points[samples])
+            u, v = pixel_indices(pixels)
+            inside = (pixels[..., 0] >= 0) & (pixels[..., 0] < width) & (pixels[..., 1] >= 0) & (pixels[..., 1] < height)
+            if hidden is None:
+                return u, v, inside
+            last_u, last_v = pixel_indices(self._pixels(self.estimate.pose[None], self._points[samples])[0])
+            return u, v, inside & ~hidden[v, u] & ~hidden[last_v, last_u][None]
+
+        u, v, usable = lookup("boundary")
         counted = np.maximum(usable.sum(axis=1), 1)
         chamfer = np.where(usable, distance[v, u], 0.0).sum(axis=1) / counted
         exponent = np.clip(-params.edge_gain * (-chamfer + params.edge_offset_px), -50.0, 50.0)
         edge_term = 1.0 / (1.0 + np.exp(exponent))
 
-        u, v, inner_ok = lookup(self._pixels(poses, self._points["inner"]))
+        u, v, inner_ok = lookup("inner")
         inner_match = np.abs(image[v, u].astype(np.float32) - self._colours[None]).sum(-1) <= params.colour_tolerance
-        u, v, outer_ok = lookup(self._pixels(poses, self._points["outer"]))
+        u, v, outer_ok = lookup("outer")
         outer_match = np.abs(image[v, u].astype(np.float32) - self._typical_colour).sum(-1) <= params.colour_tolerance
         region = np.maximum(inner_ok.sum(axis=1), 1)
         differing = (inner_ok & ~inner_match).sum(axis=1) + (outer_ok & outer_match).sum(axis=1)
@@ -205,6 +261,7 @@ class PlanarTracker:
         positions = (self.rng.random() + np.arange(count)) / count
         indices = np.minimum(np.searchsorted(np.cumsum(self.weights), positions), count - 1)
         self.particles = self.particles[indices]
+        self.follow_share = self.follow_share[indices]
         self.weights = np.full(count, 1.0 / count)
 
     def _estimate_view(self, pose: np.ndarray, likelihood: float, effective: float | None = None) -> TrackEstimate:

@@ -24,13 +24,18 @@ def pose(x_m, y_m, yaw_rad):
     return transform
 
 
-def render(transform, rng, occluded=False):
+def render(transform, rng, occluded=False, hand=False):
+    """The frame and the sheet's amodal mask. occluded: the green sheet on top; hand: a white
+    hand over the sheet's trailing (−x) edge, holding it, as the robot's holds the file."""
     corners = np.array([[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]], float) * [*SHEET_HALF_M, 0]
     pixels = project(CAMERA, corners @ transform[:3, :3].T + transform[:3, 3])
     mask = np.zeros((HEIGHT_PX, WIDTH_PX), np.uint8)
     cv2.fillConvexPoly(mask, np.rint(pixels).astype(np.int32), 1)
     image = np.full((HEIGHT_PX, WIDTH_PX, 3), (110, 95, 80), np.uint8)
     image[mask > 0] = (200, 40, 40)
+    if hand:
+        trailing_u, centre_v = np.rint(pixels[:, 0].min()).astype(int), np.rint(pixels[:, 1].mean()).astype(int)
+        image[centre_v - 6:centre_v + 7, trailing_u - 8:trailing_u + 9] = (235, 235, 235)
     if occluded:
         image[OCCLUDER] = (40, 160, 60)
     return np.clip(image + rng.normal(0, 6, image.shape), 0, 255).astype(np.uint8), mask > 0
@@ -58,6 +63,41 @@ def track(slip, occluded=False, use_hidden=True, frames=40):
     return float(np.mean(ious)), float(np.mean(errors))
 
 
+def insert_under_sheet(use_hidden, params=TrackerParams(), frames=12):
+    """Mean IoU and centre error [px] of a sheet slid +x under the green sheet by a hand that
+    hides its trailing edge and reports its motion exactly: the file going into the folder."""
+    rng = np.random.default_rng(5)
+    start = pose(0.0, 0.0, 0.0)
+    image, mask = render(start, rng)
+    appearance = np.where(mask[..., None], image, 0).astype(np.uint8)
+    tracker = PlanarTracker(CAMERA, ObjectView(mask, appearance), start, np.random.default_rng(1), params)
+    previous, ious, errors = start, [], []
+    for k in range(1, frames + 1):
+        current = pose(0.005 * k, 0.0, 0.0)
+        image, truth = render(current, rng, occluded=True, hand=True)
+        estimate = tracker.step(image, current @ np.linalg.inv(previous), OCCLUDER if use_hidden else None)
+        previous = current
+        ious.append((estimate.view.mask & truth).sum() / (estimate.view.mask | truth).sum())
+        errors.append(np.linalg.norm(np.argwhere(estimate.view.mask).mean(0) - np.argwhere(truth).mean(0)))
+    return float(np.mean(ious)), float(np.mean(errors))
+
+
+def stopped_while_the_hand_moves_on(params=TrackerParams(), frames=20, stop_at=8):
+    """Centre error [px] at the last frame of a sheet that stops at frame ``stop_at`` while
+    the hand holding it slides on (its grasp slips), the hand's motion reported throughout."""
+    rng = np.random.default_rng(5)
+    start = pose(0.0, 0.0, 0.0)
+    image, mask = render(start, rng)
+    appearance = np.where(mask[..., None], image, 0).astype(np.uint8)
+    tracker = PlanarTracker(CAMERA, ObjectView(mask, appearance), start, np.random.default_rng(1), params)
+    hand_step = pose(0.01, 0.0, 0.0)
+    for k in range(1, frames + 1):
+        sheet = pose(0.01 * min(k, stop_at), 0.0, 0.0)
+        image, truth = render(sheet, rng)
+        region = tracker.step(image, hand_step).view.mask
+    return float(np.linalg.norm(np.argwhere(region).mean(0) - np.argwhere(truth).mean(0)))
+
+
 def test_plane_points_survive_back_projection_and_projection():
     pixels = np.array([[10.0, 20.0], [300.0, 200.0], [159.5, 119.5]])
     points = back_project_to_plane(CAMERA, pixels, pose(0.01, 0.02, 0.3))
@@ -75,11 +115,21 @@ def test_filter_makes_up_for_a_hand_motion_30_percent_off():
     assert iou >= 0.88 and error_px <= 2.5
 
 
-def test_non_shielded_rule_keeps_a_half_hidden_sheet_where_the_whole_template_loses_it():
-    kept_iou, kept_error = track(slip=0.3, occluded=True, use_hidden=True)
-    lost_iou, lost_error = track(slip=0.3, occluded=True, use_hidden=False)
-    assert kept_iou >= 0.85 and kept_error <= 3.0
-    assert lost_error > 2 * kept_error and lost_iou < kept_iou - 0.1
+def test_non_shielded_rule_keeps_a_sheet_sliding_under_another_where_the_whole_template_loses_it():
+    kept_iou, kept_error = insert_under_sheet(use_hidden=True)
+    lost_iou, lost_error = insert_under_sheet(use_hidden=False)
+    assert kept_iou >= 0.9 and kept_error <= 2.0
+    assert lost_error > 3 * kept_error and lost_iou < kept_iou - 0.1
+
+
+def test_a_half_hidden_sheet_stays_on_track_with_a_hand_motion_30_percent_off():
+    iou, error_px = track(slip=0.3, occluded=True, use_hidden=True)
+    assert iou >= 0.85 and error_px <= 3.0
+
+
+def test_sheet_whose_grasp_slips_is_followed_where_a_firm_grasp_model_loses_it():
+    assert stopped_while_the_hand_moves_on() <= 3.0
+    assert stopped_while_the_hand_moves_on(TrackerParams(grip_change_probability=0.0)) > 10.0
 
 
 def test_same_seed_same_track():
