@@ -1,10 +1,11 @@
 """Tracking benchmark: our particle filter against OpenCV's MIL tracker on recorded sequences.
 
-    python bench/tracking.py [--seed 1] [--particles 200]
+    python bench/tracking.py [--seeds 1,2,3,4,5] [--particles 200]
 
-Sequences are recorded from the scenes, a frame every 0.1 s while a skill moves the object in
-a hand (the file sliding into the folder past the other hand, the spatula's blade through a
-scoop and a lift, the lid carried onto the pot). Ground truth per frame: the object's amodal
+Sequences are recorded from the scenes (one per seed), a frame every 0.2 s — the executive's
+perception period, for which the motion model's per-frame odds of a grasp slipping are set —
+while a skill moves the object in a hand (the file sliding into the folder past the other hand,
+the spatula's blade through a scoop and a lift, the lid carried onto the pot). Ground truth per frame: the object's amodal
 region, rendered alone. Ours gets the region and pose at t = 0 and the hand's motion from the
 joint encoders (Eq. 1), and runs as the executive does: the object's partner in the pair (the
 folder, the egg, the pot) is followed too, and the hierarchy estimate between the two says
@@ -12,8 +13,8 @@ what each hides of the other at the next frame (the non-shielded rule); frames p
 the object's own tracker. OpenCV's trackers get the t = 0 bounding box (MIL here; KCF and CSRT
 need opencv-contrib, which must live in an environment of its own: ``--save DIR`` writes the
 sequences for ``bench/opencv_trackers.py``). Scores: IoU of the region (ours) and of the
-bounding box (all), centre error [px], frames per second of the tracking alone. The last line
-is JSON.
+bounding box (all), centre error [px], frames per second of the tracking alone; per seed and
+averaged over the seeds. The last line is JSON.
 """
 
 from __future__ import annotations
@@ -30,13 +31,14 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from opencv_trackers import available_trackers, bbox, box_iou, run_tracker  # noqa: E402  (a sibling)
 
+from executive.eye import PERCEPTION_PERIOD_S  # noqa: E402
 from executive.tracking import RESTING_TRACKER, DeformableRegion, carrier_shift_px  # noqa: E402
 from perception.hierarchy import HierarchyParams, estimate_hierarchy  # noqa: E402
 from perception.tracker import PlanarTracker, TrackerParams  # noqa: E402
 from sims.scenes import SCENES  # noqa: E402
 from skills.skill import SkillStatus  # noqa: E402
 
-FRAME_EVERY_S = 0.1
+FRAME_EVERY_S = PERCEPTION_PERIOD_S  # the executive's rate; the motion model's odds are per frame
 SEQUENCES = {  # name: (scene, skill, Θ, tracked object, links, its partner in the pair)
     "file_sliding_into_folder": ("file_folder", "insert", -6.0, "file", None, "folder"),
     "blade_scoop_and_lift": ("egg_spatula", "scoop", -0.1, "spatula", (-1,), "egg"),
@@ -124,26 +126,39 @@ def ours(sequence: dict, params: TrackerParams, seed: int) -> dict:
             "mean_centre_error_px": round(float(np.mean(errors)), 2), "fps": round(frames / seconds, 1)}
 
 
+def mean_scores(per_seed: list[dict]) -> dict:
+    """Each score averaged over seeds (the minimum IoU: the minimum)."""
+    return {key: round(float(np.min([r[key] for r in per_seed]) if key == "min_iou" else
+                             np.mean([r[key] for r in per_seed])), 3) for key in per_seed[0]}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--seeds", default="1,2,3,4,5", help="comma-separated scene seeds, one sequence each")
     parser.add_argument("--particles", type=int, default=200)
     parser.add_argument("--save", type=Path, help="write each sequence's frames and truths here (.npz)")
     args = parser.parse_args()
+    seeds = [int(seed) for seed in args.seeds.split(",")]
     params = replace(TrackerParams(), particles=args.particles)
     results = {}
     for name in SEQUENCES:
-        sequence = record(name, args.seed)
-        if args.save:
-            args.save.mkdir(parents=True, exist_ok=True)
-            np.savez_compressed(args.save / f"{name}.npz", frames=np.array(sequence["frames"]),
-                                truths=np.array(sequence["truths"]))
-        results[name] = {"frames": len(sequence["frames"]), "ours": ours(sequence, params, args.seed)}
-        for tracker in available_trackers():
-            results[name][f"opencv_{tracker}"] = run_tracker(tracker, sequence["frames"], sequence["truths"])
-        print(f"{name}: {results[name]}")
+        runs: dict[str, list[dict]] = {}
+        for seed in seeds:
+            sequence = record(name, seed)
+            if args.save:
+                args.save.mkdir(parents=True, exist_ok=True)
+                np.savez_compressed(args.save / f"{name}_seed{seed}.npz", frames=np.array(sequence["frames"]),
+                                    truths=np.array(sequence["truths"]))
+            runs.setdefault("ours", []).append(ours(sequence, params, seed))
+            for tracker in available_trackers():
+                runs.setdefault(f"opencv_{tracker}", []).append(run_tracker(tracker, sequence["frames"],
+                                                                            sequence["truths"]))
+            print(f"{name} seed {seed} ({len(sequence['frames'])} frames): "
+                  + ", ".join(f"{who} {scores[-1]}" for who, scores in runs.items()))
+        results[name] = {who: mean_scores(scores) for who, scores in runs.items()}
+        print(f"{name}, mean over seeds {seeds}: {results[name]}")
     print(json.dumps({"bench": "tracking", "particles": args.particles, "frame_size": "320x240",
-                      "sequences": results}))
+                      "frame_every_s": FRAME_EVERY_S, "seeds": seeds, "sequences": results}))
 
 
 if __name__ == "__main__":

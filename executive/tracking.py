@@ -21,7 +21,7 @@ from perception.tracker import PlanarTracker, TrackerParams
 
 # Fewer particles and samples than the tracker's defaults: checks need a region every 0.2 s,
 # and the simulator's render already costs ~65 ms a frame.
-EXECUTIVE_TRACKER = TrackerParams(particles=120, max_points=160)
+EXECUTIVE_TRACKER = TrackerParams(particles=200, max_points=160)
 # What no hand holds moves only when pushed: a tenth of the noise keeps it from wandering.
 RESTING_TRACKER = replace(EXECUTIVE_TRACKER, translation_sigma_m=(0.0005, 0.0005, 0.0001),
                           rotation_sigma_rad=(0.0005, 0.0005, 0.002))

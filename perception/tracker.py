@@ -12,9 +12,12 @@ plane induces between T0 and T, seen through the pinhole camera.
         s of the way the hand carries it, turned s of the hand's turn). A grasp slips — a file
         whose edge is stopped by the folder's lip stays while the hand slides on over it — so each
         particle carries its own s: kept from frame to frame, or with probability
-        ``grip_change_probability`` drawn anew, 1 (held firm) or uniform in [0, 1] (slipping)
-        with even odds. Without it the hand's motion carries every particle away from a stopped
-        object faster than the noise can bring any back.
+        ``grip_change_probability`` drawn anew: 1 (held firm) with ``firm_grip_probability``,
+        else 0 (stopped dead) or uniform in [0, 1] (slipping) with even odds. Without it the
+        hand's motion carries every particle away from a stopped object faster than the noise
+        can bring any back. The odds are per frame, set for 5 frames/s (the executive's rate):
+        at a frame every Δt they would be 1 − (1 − p)^(Δt / 0.2 s), or a sheet the image cannot
+        place (slid under another, its trailing edge under the hand) drifts towards "stopped".
     likelihood (Eq. 6): E = Ec^Cc · Ee
         Ee (Eq. 3–4) = 1 / (1 + exp(−Ge · (−D_ch + Ce))),  D_ch = mean distance [px] from the
                         particle's boundary pixels to the image's edges (one distance transform)
@@ -50,7 +53,8 @@ class TrackerParams:
     band_px: how far inside and outside the boundary colour is sampled [px]. colour_tolerance:
     L1 over RGB within which a pixel has the target's colour. canny_low/high: edge thresholds.
     max_points: boundary and band samples kept per frame (spread evenly). grip_change_probability:
-    per frame, how likely a particle's share s of the hand's motion is drawn anew (motion model).
+    per frame, how likely a particle's share s of the hand's motion is drawn anew, and
+    firm_grip_probability how likely a new share is 1 (the motion model, above).
     shield_margin_px: how far past the hidden pixels the template counts as shielded [px]."""
 
     particles: int = 200
@@ -190,8 +194,11 @@ class PlanarTracker:
         """Each particle moved by its share s of the hand's motion; some shares drawn anew."""
         count = len(self.particles)
         redrawn = self.rng.random(count) < self.params.grip_change_probability
-        firm = self.rng.random(count) < self.params.firm_grip_probability
-        fresh = np.where(firm, 1.0, self.rng.random(count))
+        draw = self.rng.random(count)
+        firm = self.params.firm_grip_probability
+        # Past the firm grasps, half are stopped dead (s = 0: the file's edge against the
+        # lip), half slip part of the way.
+        fresh = np.where(draw < firm, 1.0, np.where(draw < (1.0 + firm) / 2.0, 0.0, self.rng.random(count)))
         self.follow_share = np.where(redrawn, fresh, self.follow_share)
         share = self.follow_share[:, None]
         origins = self.particles[:, :3, 3]

@@ -122,9 +122,9 @@ def test_non_shielded_rule_keeps_a_sheet_sliding_under_another_where_the_whole_t
     assert lost_error > 3 * kept_error and lost_iou < kept_iou - 0.1
 
 
-def test_a_half_hidden_sheet_stays_on_track_with_a_hand_motion_30_percent_off():
-    iou, error_px = track(slip=0.3, occluded=True, use_hidden=True)
-    assert iou >= 0.85 and error_px <= 3.0
+def test_a_sheet_up_to_60_percent_hidden_stays_on_track_with_a_hand_motion_30_percent_off():
+    iou, error_px = track(slip=0.3, occluded=True, use_hidden=True, frames=18)  # 60 % hidden at the end
+    assert iou >= 0.87 and error_px <= 2.5
 
 
 def test_sheet_whose_grasp_slips_is_followed_where_a_firm_grasp_model_loses_it():
