@@ -31,9 +31,9 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from opencv_trackers import available_trackers, bbox, box_iou, run_tracker  # noqa: E402  (a sibling)
 
-from executive.eye import PERCEPTION_PERIOD_S  # noqa: E402
+from executive.eye import CHECK_HIERARCHY, PERCEPTION_PERIOD_S  # noqa: E402
 from executive.tracking import RESTING_TRACKER, DeformableRegion, carrier_shift_px  # noqa: E402
-from perception.hierarchy import HierarchyParams, estimate_hierarchy  # noqa: E402
+from perception.hierarchy import estimate_hierarchy  # noqa: E402
 from perception.tracker import PlanarTracker, TrackerParams  # noqa: E402
 from sims.scenes import SCENES  # noqa: E402
 from skills.skill import SkillStatus  # noqa: E402
@@ -115,7 +115,7 @@ def ours(sequence: dict, params: TrackerParams, seed: int) -> dict:
                 partner_tools[index] @ np.linalg.inv(partner_tools[index - 1])
             partner_view = partner.step(image, partner_motion, hidden_partner).view
         hidden, hidden_partner = estimate_hierarchy(image, tracker.estimate.view, partner_view,
-                                                    HierarchyParams()).hidden_masks(region.shape)
+                                                    CHECK_HIERARCHY).hidden_masks(region.shape)
         truth = sequence["truths"][index]
         ious.append((region & truth).sum() / max((region | truth).sum(), 1))
         box_ious.append(box_iou(bbox(region), bbox(truth)))

@@ -23,7 +23,10 @@ from sims.camera import Frame
 
 _AXES = {"x": 0, "y": 1}
 PERCEPTION_PERIOD_S = 0.2  # tracked regions are updated from a frame this often
-ORACLE_HIERARCHY = HierarchyParams(boundary_margin_px=1)
+# Regions are trusted to a pixel, rendered or tracked (tracked ones are ~1 px off the rendered
+# ones, bench/tracking.py): at the default 2 px the thin strip where an egg just rests on the
+# blade's edge is all margin and votes nothing.
+CHECK_HIERARCHY = HierarchyParams(boundary_margin_px=1)
 
 
 @dataclass(frozen=True)
@@ -50,8 +53,7 @@ class Eye:
         self.tracking = tracking
         self.pairs = pairs
         self.mode = "tracked" if tracking is not None else "oracle"
-        # Rendered regions are exact to a pixel; tracked ones are trusted to the default 2 px.
-        self.params = HierarchyParams() if tracking is not None else ORACLE_HIERARCHY
+        self.params = CHECK_HIERARCHY
         self.frames_taken = 0
         self.pinhole = station.spec.camera.pinhole()
         self._hidden: dict[str, np.ndarray] = {}

@@ -19,12 +19,13 @@ from perception.segment import (SegmentParams, best_label_match_shift, colour_la
                                 segment_deformable)
 from perception.tracker import PlanarTracker, TrackerParams
 
-# Fewer particles and samples than the tracker's defaults: checks need a region every 0.2 s,
-# and the simulator's render already costs ~65 ms a frame.
-EXECUTIVE_TRACKER = TrackerParams(particles=200, max_points=160)
-# What no hand holds moves only when pushed: a tenth of the noise keeps it from wandering.
-RESTING_TRACKER = replace(EXECUTIVE_TRACKER, translation_sigma_m=(0.0005, 0.0005, 0.0001),
-                          rotation_sigma_rad=(0.0005, 0.0005, 0.002))
+# Fewer samples than the tracker's defaults: checks need a region every 0.2 s, and the
+# simulator's render already costs ~65 ms a frame.
+EXECUTIVE_TRACKER = TrackerParams(max_points=160)
+# What no hand holds moves only when pushed: a twentieth of the noise keeps it from wandering
+# under what covers it (the pot under the lid: at a quarter it drifted 4 px in 14 s).
+RESTING_TRACKER = replace(EXECUTIVE_TRACKER, translation_sigma_m=(0.0001, 0.0001, 0.00003),
+                          rotation_sigma_rad=(0.0001, 0.0001, 0.0005))
 
 
 def _translated(image: np.ndarray, shift_px: np.ndarray) -> np.ndarray:
