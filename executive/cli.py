@@ -50,8 +50,8 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--gui", action="store_true", help="open the PyBullet window")
     run.add_argument("--out", type=Path, default=None, help="output folder (default runs/<task>-seed<N>)")
     run.add_argument("--no-recovery", action="store_true", help="one attempt per operation (open loop)")
-    run.add_argument("--perception", choices=("oracle", "tracked"), default=None,
-                     help="regions from the renderer or tracked from frames (default: the task's)")
+    run.add_argument("--perception", choices=("tracked", "oracle"), default=None,
+                     help="regions tracked from frames, or rendered alone (default: the task's, else tracked)")
     validate = commands.add_parser("validate", help="check task files without running them")
     validate.add_argument("tasks", type=Path, nargs="+", metavar="TASK.yaml")
     inspect = commands.add_parser("inspect", help="show a run's tree at a tick and its attempts")
@@ -65,8 +65,8 @@ def _parser() -> argparse.ArgumentParser:
     bench.add_argument("--workers", type=int, default=1, help="worker processes, each its own simulator")
     bench.add_argument("--no-recovery", action="store_true", help="one attempt per operation (open loop)")
     bench.add_argument("--out", type=Path, default=None, help="output folder (default runs/bench-<task>)")
-    bench.add_argument("--perception", choices=("oracle", "tracked"), default=None,
-                       help="regions from the renderer or tracked from frames (default: the task's)")
+    bench.add_argument("--perception", choices=("tracked", "oracle"), default=None,
+                       help="regions tracked from frames, or rendered alone (default: the task's, else tracked)")
     bench.add_argument("--json", action="store_true", help="end with one JSON line of the summary")
     return parser
 

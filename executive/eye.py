@@ -1,9 +1,9 @@
 """The executive's camera: frames, each region's view, and perception's verdict on pairs.
 
-Regions come either from the camera ("tracked": executive.tracking follows them frame by
-frame at PERCEPTION_PERIOD_S, as the paper's tracker does), or from the simulator's renderer
-("oracle": each object rendered alone — ground truth, kept for ablation and labelled so in the
-logs). The relation and δ always come from perception on the camera frame.
+Regions come either from the camera ("tracked", the default: executive.tracking follows them
+frame by frame at PERCEPTION_PERIOD_S, as the paper's tracker does), or from the simulator's
+renderer ("oracle": each object rendered alone — ground truth, kept for ablation and labelled
+so in the logs). The relation and δ always come from perception on the camera frame.
 """
 
 from __future__ import annotations

@@ -19,7 +19,7 @@ from perception.hierarchy import Relation
 from sims.scenes import SCENES
 
 OPS_DIRECTORY = Path(__file__).resolve().parent.parent / "trees" / "ops"
-PERCEPTION_MODES = ("oracle", "tracked")
+PERCEPTION_MODES = ("tracked", "oracle")  # the first is the default
 CHECK_KINDS = ("hierarchy", "accompany")
 GOALS = ("aligned", "apart")
 DELTA_COMPONENTS = ("x", "y")

@@ -6,6 +6,7 @@ import signal
 import subprocess
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import py_trees
@@ -22,8 +23,8 @@ ROOT = Path(__file__).resolve().parents[2]
 def lid_run(tmp_path_factory):
     py_trees.blackboard.Blackboard.clear()
     out = tmp_path_factory.mktemp("lid_run")
-    result = run_task(load_task(ROOT / "trees" / "tasks" / "lid_on_pan.yaml"), RunOptions(seed=2, out_dir=out))
-    return result
+    task = replace(load_task(ROOT / "trees" / "tasks" / "lid_on_pan.yaml"), perception="oracle")
+    return run_task(task, RunOptions(seed=2, out_dir=out))
 
 
 def test_run_corrects_the_lid_from_the_camera_and_seats_it(lid_run):
@@ -96,15 +97,14 @@ def test_killed_run_leaves_valid_json_lines(tmp_path, sent):
 
 
 def test_tracked_regions_carry_the_folder_task_to_the_goal(tmp_path):
-    """perception: tracked — the file and folder followed by the particle filter from frames
-    after t = 0. On seed 0 the first bend leaves the file under the folder, the camera says so,
-    Alg. 2 lifts the bend and the file goes in; every check agrees with the segmentation. (Over
-    many seeds tracked regions are not yet as good as rendered ones: see issue notes.)"""
-    text = (ROOT / "trees" / "tasks" / "file_into_folder.yaml").read_text()
-    path = tmp_path / "file_tracked.yaml"
-    path.write_text(text.replace("scene: file_folder", "scene: file_folder\nperception: tracked"))
+    """The default perception, tracked: the file and folder followed by the particle filter
+    from frames after t = 0. On seed 0 the first bend leaves the file under the folder, the
+    camera says so, Alg. 2 lifts the bend and the file goes in; every check agrees with the
+    segmentation."""
+    task = load_task(ROOT / "trees" / "tasks" / "file_into_folder.yaml")
+    assert task.perception == "tracked"
     py_trees.blackboard.Blackboard.clear()
-    result = run_task(load_task(path), RunOptions(seed=0, out_dir=tmp_path / "run"))
+    result = run_task(task, RunOptions(seed=0, out_dir=tmp_path / "run"))
     header = json.loads(result.log_path.read_text().splitlines()[0])
     assert header["regions"] == "tracked"
     assert result.status == "success" and result.success_ground_truth
