@@ -2,11 +2,13 @@
 
     pip install -e '.[plots]'   # matplotlib, for the figures
     python bench/results.py [--workers 2] [--folders 20] [--trials-per-folder 5] [--egg-seeds 50]
+                            [--perception tracked|oracle]
 
 Table I (states over bend angles per folder), Experiment 1 (file into folder: each folder
 individual kept for several trials, Alg. 2 from Θ0 = −6°), Experiment 2 (serve the egg, open loop
 and with recovery), the figures (docs/img/results/) and one run's checks as the camera saw them.
-Success is the simulator's ground truth; S is the camera's. The last line printed is JSON.
+Success is the simulator's ground truth; S is the camera's, on regions tracked from frames (the
+default) or, with ``--perception oracle``, rendered alone. The last line printed is JSON.
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from dataclasses import replace
 from multiprocessing import get_context
 from pathlib import Path
 
@@ -24,7 +27,7 @@ import folder_table  # noqa: E402  (sibling bench scripts)
 import plots  # noqa: E402
 
 from executive.bench import run_trial  # noqa: E402
-from executive.loader import load_task  # noqa: E402
+from executive.loader import PERCEPTION_MODES, load_task  # noqa: E402
 from executive.runner import RunOptions, run_task  # noqa: E402
 from sims.scenes.insertion import sample_params as sample_insertion  # noqa: E402
 
@@ -40,21 +43,22 @@ def folder_params(folder: int, trial: int):
                             folder_table.folder_individual(folder))
 
 
-def folder_trial(job: tuple[int, int]) -> dict:
-    folder, trial = job
-    record = run_trial((str(FOLDER_TASK), trial, True, "runs/results/folder", None, folder_params(folder, trial)))
+def folder_trial(job: tuple[int, int, str]) -> dict:
+    folder, trial, perception = job
+    record = run_trial((str(FOLDER_TASK), trial, True, "runs/results/folder", perception,
+                        folder_params(folder, trial)))
     return {"folder": folder, "trial": trial, "success": record["success"],
             "motions": sum(record["attempts"].values()), "attempts": record["attempts"],
             "attempt_log": record["attempt_log"],
             "checks": [(c["relation"], c["true_relation"]) for c in record["checks"]]}
 
 
-def pictured_run(folder: int, trial: int) -> list[Path]:
+def pictured_run(folder: int, trial: int, perception: str) -> list[Path]:
     """One Experiment 1 trial again, deterministic, with a picture of every check."""
     out_dir = FIGURES / "folder_run"
     for old in out_dir.glob("frames/*.png"):
         old.unlink()
-    result = run_task(load_task(FOLDER_TASK), RunOptions(seed=trial, out_dir=out_dir, save_frames=True,
+    result = run_task(replace(load_task(FOLDER_TASK), perception=perception), RunOptions(seed=trial, out_dir=out_dir, save_frames=True,
                                                          log_ticks=False, scene_params=folder_params(folder, trial)))
     (out_dir / "tree.jsonl").unlink(missing_ok=True)  # the pictures are what the page shows
     return sorted(result.frames_dir.glob("*.png")) if result.frames_dir else []
@@ -80,15 +84,17 @@ def main() -> None:
     parser.add_argument("--folders", type=int, default=20)
     parser.add_argument("--trials-per-folder", type=int, default=5)
     parser.add_argument("--egg-seeds", type=int, default=50)
+    parser.add_argument("--perception", choices=PERCEPTION_MODES, default=PERCEPTION_MODES[0])
     parser.add_argument("--out", type=Path, default=ROOT / "docs" / "RESULTS.md")
     args = parser.parse_args()
     pool = get_context("spawn").Pool(args.workers)
     with pool:
         table_jobs = [(i, a) for i in range(args.folders) for a in folder_table.ANGLES_DEG]
         states = pool.map(folder_table.insert_once, table_jobs)
-        folder_runs = pool.map(folder_trial, [(i, t) for i in range(args.folders)
+        folder_runs = pool.map(folder_trial, [(i, t, args.perception) for i in range(args.folders)
                                               for t in range(args.trials_per_folder)])
-        egg = {mode: pool.map(run_trial, [(str(EGG_TASK), seed, mode == "recovery", "runs/results/egg", None)
+        egg = {mode: pool.map(run_trial, [(str(EGG_TASK), seed, mode == "recovery", "runs/results/egg",
+                                           args.perception)
                                           for seed in range(args.egg_seeds)])
                for mode in ("open loop", "recovery")}
     width = len(folder_table.ANGLES_DEG)
@@ -125,12 +131,12 @@ def main() -> None:
             [c for r in folder_runs for c in r["checks"]]
             + [(c["relation"], c["true_relation"]) for rs in egg.values() for r in rs for c in r["checks"]],
             "Every check of both experiments"),
-        "run": pictured_run(pictured["folder"], pictured["trial"]),
+        "run": pictured_run(pictured["folder"], pictured["trial"], args.perception),
         "run_of": (pictured["folder"], pictured["trial"]),
     }
     args.out.write_text(markdown(rows, exp1, exp2, args, figures))
     print(args.out.read_text())
-    print(json.dumps({"bench": "results", "table_i": rows, "experiment_1": exp1, "experiment_2": exp2}))
+    print(json.dumps({"bench": "results", "perception": args.perception, "table_i": rows, "experiment_1": exp1, "experiment_2": exp2}))
 
 
 def markdown(rows: dict, exp1: dict, exp2: dict, args, figures: dict) -> str:
@@ -142,11 +148,14 @@ def markdown(rows: dict, exp1: dict, exp2: dict, args, figures: dict) -> str:
         agreed, judged = pair
         return f"{agreed}/{judged}" if judged else "-"
 
+    tracked = args.perception == "tracked"
+    regions = "regions tracked from frames" if tracked else "rendered regions (ground truth, for ablation)"
     lines = [
         "# Results, in simulation, beside the paper", "",
-        "Regenerate with `python bench/results.py` (about ten minutes on two cores). Success is the "
-        "simulator's ground truth; S, the state each check acts on, is the camera's (rendered "
-        "regions, the estimator on the frame).", "",
+        f"Regenerate with `python bench/results.py{'' if tracked else ' --perception oracle'}` (about "
+        f"{'twenty' if tracked else 'ten'} minutes on two cores). Success is the simulator's ground "
+        f"truth; S, the state each check acts on, is the camera's: the estimator on the frame, with "
+        f"{regions}.", "",
         "## Table I: states over bend angles", "",
         "u = file over the folder, s = inside (the goal), d = file under the folder, i = stopped at "
         "the edge; one insertion per cell.", "", table, "",
@@ -182,9 +191,13 @@ def markdown(rows: dict, exp1: dict, exp2: dict, args, figures: dict) -> str:
         "group restarts from the scoop if the egg falls, so nearly every egg is served. What is left "
         "is an egg that ends up behind the blade against the near rim: a push along +x cannot get "
         "under it, and the shake (a jerk away from the robot) moves it further back.",
-        "- The estimator runs on rendered regions here (exact to a pixel); its agreement with the "
-        "segmentation is the agreement of two independent readings of the same frame, the camera's "
-        "colours and the renderer's ids, which both leave out strips narrower than 3 px.", "",
+        ("- The regions are tracked as the paper's were: each taken once at t = 0, then followed "
+         "from frames every 0.2 s (planar objects by the particle filter, the egg by graph cuts). "
+         "The segmentation the checks are scored against is the renderer's; it leaves out strips "
+         "narrower than 3 px, as the estimator does." if tracked else
+         "- The estimator runs on rendered regions here (exact to a pixel); its agreement with the "
+         "segmentation is the agreement of two independent readings of the same frame, the camera's "
+         "colours and the renderer's ids, which both leave out strips narrower than 3 px."), "",
         "## Figures", "",
         f"![success against attempts]({_relative(figures['success'])})", "",
         "Share of trials that had succeeded after k attempts of the operation (Experiment 1: "
@@ -197,13 +210,14 @@ def markdown(rows: dict, exp1: dict, exp2: dict, args, figures: dict) -> str:
         "Alg. 1 on the egg runs that needed the most scoops: the aim Θ of each scoop (d: blade under "
         "the egg, the goal; u: blade on it; m: mutual; i: apart), moved by −η·δ after each miss.", "",
         f"![confusion matrix]({_relative(figures['confusion'])})", "",
-        "Every check of both experiments (rendered regions): the camera's S against the "
-        "segmentation's relation.", "",
+        f"Every check of both experiments ({regions}): the camera's S against the segmentation's "
+        "relation.", "",
         f"### One run's checks: folder {figures['run_of'][0] + 1}, trial {figures['run_of'][1] + 1}", "",
         "Left: the frame with each region's outline (A red, B blue); right: the pixels that voted "
         "(legend below each).", "",
         *[f"![check {i}]({_relative(path)})" for i, path in enumerate(figures["run"], start=1)], "",
-        "Tracked regions (`--perception tracked`) are measured in the README, not here.", ""]
+        ("Rendered regions (`--perception oracle`) are measured in the README, not here." if tracked
+         else "Tracked regions, the default, are measured by `python bench/results.py`."), ""]
     return "\n".join(lines)
 
 
