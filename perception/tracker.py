@@ -145,6 +145,7 @@ class PlanarTracker:
         if not initial.mask.any():
             raise ValueError("initial.mask is empty: a tracker needs the object's region at t = 0")
         self.camera, self.params, self.rng = camera, params, rng
+        self._world_to_camera = np.linalg.inv(camera.transform_camera_to_world)
         self.template = initial
         self.initial_pose = np.asarray(initial_pose, float)
         self.particles = np.repeat(self.initial_pose[None], params.particles, axis=0)
@@ -221,9 +222,17 @@ class PlanarTracker:
         return perturbed
 
     def _pixels(self, poses: np.ndarray, points_object: np.ndarray) -> np.ndarray:
-        """Pixels (PxNx2) of object-frame points under each of P poses."""
-        world = np.einsum("pij,nj->pni", poses[:, :3, :3], points_object) + poses[:, None, :3, 3]
-        return project(self.camera, world)
+        """Pixels (PxNx2) of object-frame points under each of P poses: object to camera
+        composed first, then every pose's rotation applied in one matrix product (N x 3P)."""
+        object_to_camera = self._world_to_camera[None] @ poses
+        count = len(poses)
+        rotations = object_to_camera[:, :3, :3].transpose(2, 0, 1).reshape(3, 3 * count)
+        in_camera = (points_object @ rotations).reshape(len(points_object), count, 3).transpose(1, 0, 2) \
+            + object_to_camera[:, None, :3, 3]
+        depth = np.maximum(in_camera[..., 2], 1e-6)
+        camera = self.camera
+        return np.stack([camera.fx_px * in_camera[..., 0] / depth + camera.cx_px,
+                         camera.fy_px * in_camera[..., 1] / depth + camera.cy_px], -1)
 
     def _likelihood(self, image: np.ndarray, poses: np.ndarray, hidden: np.ndarray | None) -> np.ndarray:
         params = self.params
