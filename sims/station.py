@@ -59,12 +59,17 @@ class PhysicsSpec:
         return max(1, round(self.control_period_s / self.time_step_s))
 
 
+def transform(position: np.ndarray, rotation: np.ndarray = np.eye(3)) -> np.ndarray:
+    """4x4 homogeneous transform from a position [m] and a rotation matrix."""
+    matrix = np.eye(4)
+    matrix[:3, :3] = rotation
+    matrix[:3, 3] = position
+    return matrix
+
+
 def mount(x_m: float, y_m: float, yaw_rad: float) -> np.ndarray:
     """An arm base on the table at (x, y) [m], turned by yaw [rad] about z."""
-    transform = np.eye(4)
-    transform[:3, :3] = pin.rpy.rpyToMatrix(0.0, 0.0, yaw_rad)
-    transform[:3, 3] = (x_m, y_m, 0.0)
-    return transform
+    return transform(np.array([x_m, y_m, 0.0]), pin.rpy.rpyToMatrix(0.0, 0.0, yaw_rad))
 
 
 @dataclass(frozen=True)

@@ -22,8 +22,8 @@ import pinocchio as pin
 
 from sims.parts import (DishSpec, EggSpec, PanSpec, SpatulaSpec, add_dish, add_egg, add_pan,
                         add_spatula, pan_handle_end_local, spatula_grip_local)
-from sims.scenes.holding import TOOL_DOWN, put_in_hand, tool_pose_for, transform
-from sims.station import PhysicsSpec, Station, StationSpec
+from sims.scenes.holding import TOOL_DOWN, put_in_hand, tool_pose_for
+from sims.station import PhysicsSpec, Station, StationSpec, transform
 from skills.motion import CartesianPath, SkillSequence, Waypoint
 
 PAN_CENTRE_WORLD = np.array([0.28, 0.05, 0.0])

@@ -19,14 +19,6 @@ from sims.station import Station
 TOOL_DOWN = pin.rpy.rpyToMatrix(np.pi, 0.0, 0.0)
 
 
-def transform(position: np.ndarray, rotation: np.ndarray = np.eye(3)) -> np.ndarray:
-    """4x4 homogeneous transform from a position [m] and a rotation matrix."""
-    matrix = np.eye(4)
-    matrix[:3, :3] = rotation
-    matrix[:3, 3] = position
-    return matrix
-
-
 def put_in_hand(station: Station, arm_name: str, object_name: str,
                 transform_object_to_world: np.ndarray, transform_object_to_tool: np.ndarray) -> None:
     """Set-up only: pose the arm by IK so the object sits at the given pose in its hand, place

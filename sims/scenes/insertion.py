@@ -30,8 +30,8 @@ import pinocchio as pin
 from perception.hierarchy import Relation
 from sims.panda import GraspSpec
 from sims.parts import BendingSheetSpec, FolderSpec, add_bending_sheet, add_box, add_folder
-from sims.scenes.holding import TOOL_DOWN, put_in_hand, tool_pose_for, transform
-from sims.station import PhysicsSpec, Station, StationSpec, mount
+from sims.scenes.holding import TOOL_DOWN, put_in_hand, tool_pose_for
+from sims.station import PhysicsSpec, Station, StationSpec, mount, transform
 from skills.motion import CartesianPath, Waypoint
 
 SHEET_HALF_EXTENTS_M = (0.09, 0.13, 0.0005)

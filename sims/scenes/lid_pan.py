@@ -19,8 +19,8 @@ import pybullet
 
 from sims.panda import GraspSpec
 from sims.parts import LidSpec, PanSpec, add_lid, add_pan
-from sims.scenes.holding import TOOL_DOWN, put_in_hand, tool_pose_for, transform
-from sims.station import PhysicsSpec, Station, StationSpec
+from sims.scenes.holding import TOOL_DOWN, put_in_hand, tool_pose_for
+from sims.station import PhysicsSpec, Station, StationSpec, transform
 from skills.motion import CartesianPath, Grasp, Hold, Release, SkillSequence, Waypoint
 from skills.primitives import slide
 
