@@ -10,7 +10,8 @@ must not share an environment, so the contrib trackers run in one of their own, 
     /tmp/cv-contrib/bin/python bench/opencv_trackers.py runs/tracking/*.npz
 
 Each tracker gets the ground truth's bounding box at frame 0; scores per sequence: IoU of its box
-with the truth's box, centre error [px], frames per second. The last line printed is JSON.
+with the truth's box, centre error [px], frames per second; then their means over the seeds of
+each sequence (files ``<sequence>_seed<N>.npz``). The last line printed is JSON.
 """
 
 from __future__ import annotations
@@ -81,8 +82,16 @@ def main() -> None:
         results[path.stem] = {name: run_tracker(name, list(sequence["frames"]), list(sequence["truths"]))
                               for name in names}
         print(f"{path.stem}: {results[path.stem]}")
+    by_sequence: dict[str, list[dict]] = {}
+    for stem, scores in results.items():
+        by_sequence.setdefault(stem.split("_seed")[0], []).append(scores)
+    means = {sequence: {name: {key: round(float(np.mean([run[name][key] for run in runs])), 3)
+                               for key in runs[0][name]} for name in names}
+             for sequence, runs in by_sequence.items()}
+    for sequence, scores in means.items():
+        print(f"{sequence}, mean over {len(by_sequence[sequence])} seeds: {scores}")
     print(json.dumps({"bench": "opencv_trackers", "opencv": cv2.__version__, "trackers": names,
-                      "sequences": results}))
+                      "sequences": results, "means": means}))
 
 
 if __name__ == "__main__":
