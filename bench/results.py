@@ -193,7 +193,7 @@ def markdown(rows: dict, exp1: dict, exp2: dict, args, figures: dict) -> str:
         "cannot get under it, and the shake (a jerk away from the robot) moves it further back."
         + (" With tracked regions two more run out of scoops (seeds 30, 43 in the last run): δ kept "
            "pointing away from the pan, the aim with it (past 1 m), which says the egg's tracked "
-           "region had left the egg (on seed 30 the egg had fallen out of the pan)." if tracked else ""),
+           "region had left the egg (on seed 30 the egg ended on the table)." if tracked else ""),
         ("- The regions are tracked as the paper's were: each taken once at t = 0, then followed "
          "from frames every 0.2 s (planar objects by the particle filter, the egg by graph cuts). "
          "The segmentation the checks are scored against is the renderer's; it leaves out strips "
