@@ -48,6 +48,16 @@ def test_file_half_inside_folder_is_mutual():
     assert result.votes_a_px > 0 and result.votes_b_px > 0
 
 
+def test_hidden_masks_say_which_part_of_each_region_the_other_covers():
+    image, file_a, folder_b = file_in_folder()
+    hidden_a, hidden_b = estimate_hierarchy(image, file_a, folder_b).hidden_masks(image.shape[:2])
+    under_the_front = rectangle(67, 88, 62, 118)  # the file under the folder's front, margins off
+    over_the_lip = rectangle(52, 63, 62, 118)  # the file over the folder's lip
+    assert hidden_a[under_the_front].all() and not hidden_a[over_the_lip].any()
+    assert hidden_b[over_the_lip].all() and not hidden_b[under_the_front].any()
+    assert not (hidden_a | hidden_b)[~(file_a.mask & folder_b.mask)].any()
+
+
 def test_swapping_the_pair_swaps_up_and_down():
     image = compose(GREEN_SHEET, RED_SHEET)
     assert estimate_hierarchy(image, GREEN_SHEET, RED_SHEET).relation is Relation.ONE_WAY_DOWN
