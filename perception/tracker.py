@@ -118,8 +118,12 @@ def _axis_angle(rotation: np.ndarray) -> np.ndarray:
 def project(camera: PinholeCamera, points_world: np.ndarray) -> np.ndarray:
     """Pixels (…x2, u, v) of world points (…x3); points behind the camera come out far away."""
     world_to_camera = np.linalg.inv(camera.transform_camera_to_world)
-    in_camera = points_world @ world_to_camera[:3, :3].T + world_to_camera[:3, 3]
-    depth = np.where(in_camera[..., 2] > 1e-6, in_camera[..., 2], 1e-6)
+    return _pixels_of_camera_points(camera, points_world @ world_to_camera[:3, :3].T + world_to_camera[:3, 3])
+
+
+def _pixels_of_camera_points(camera: PinholeCamera, in_camera: np.ndarray) -> np.ndarray:
+    """The pinhole's pixels (…x2) of points in the camera frame (…x3, OpenCV axes)."""
+    depth = np.maximum(in_camera[..., 2], 1e-6)
     return np.stack([camera.fx_px * in_camera[..., 0] / depth + camera.cx_px,
                      camera.fy_px * in_camera[..., 1] / depth + camera.cy_px], -1)
 
@@ -229,10 +233,7 @@ class PlanarTracker:
         rotations = object_to_camera[:, :3, :3].transpose(2, 0, 1).reshape(3, 3 * count)
         in_camera = (points_object @ rotations).reshape(len(points_object), count, 3).transpose(1, 0, 2) \
             + object_to_camera[:, None, :3, 3]
-        depth = np.maximum(in_camera[..., 2], 1e-6)
-        camera = self.camera
-        return np.stack([camera.fx_px * in_camera[..., 0] / depth + camera.cx_px,
-                         camera.fy_px * in_camera[..., 1] / depth + camera.cy_px], -1)
+        return _pixels_of_camera_points(self.camera, in_camera)
 
     def _likelihood(self, image: np.ndarray, poses: np.ndarray, hidden: np.ndarray | None) -> np.ndarray:
         params = self.params

@@ -91,8 +91,7 @@ def add_compound(client: int, colliding: list[Piece], visible: list[Piece], mass
     (at most 16 pieces). Visible pieces of another colour than the first are drawn by
     fixed links of their own, one per colour: PyBullet keeps one colour per link once
     any colour is changed (as ``sims.camera.render_alone`` does to hide bodies), so a
-    two-coloured link — a lid with a black knob — would come back in one colour. (Each such
-    link weighs 1 g, as the egg's yolk link does.)"""
+    two-coloured link — a lid with a black knob — would come back in one colour."""
     if len(visible) > _MAX_VISUAL_SHAPES:
         raise ValueError(f"at most {_MAX_VISUAL_SHAPES} visible pieces, got {len(visible)}")
 
@@ -113,16 +112,21 @@ def add_compound(client: int, colliding: list[Piece], visible: list[Piece], mass
     for piece in visible:
         by_colour.setdefault(tuple(piece.rgba), []).append(piece)
     base, *others = by_colour.values()
-    count = len(others)
-    body = pybullet.createMultiBody(
-        mass_kg, collision, visual_shape(base), position, orientation_xyzw,
-        linkMasses=[0.001] * count, linkCollisionShapeIndices=[-1] * count,
-        linkVisualShapeIndices=[visual_shape(pieces) for pieces in others],
-        linkPositions=[(0, 0, 0)] * count, linkOrientations=[(0, 0, 0, 1)] * count,
-        linkInertialFramePositions=[(0, 0, 0)] * count, linkInertialFrameOrientations=[(0, 0, 0, 1)] * count,
-        linkParentIndices=[0] * count, linkJointTypes=[pybullet.JOINT_FIXED] * count,
-        linkJointAxis=[(0, 0, 1)] * count, physicsClientId=client)
+    body = pybullet.createMultiBody(mass_kg, collision, visual_shape(base), position, orientation_xyzw,
+                                    **_drawing_links([visual_shape(pieces) for pieces in others]),
+                                    physicsClientId=client)
     return _finish(client, body, friction)
+
+
+def _drawing_links(visual_shapes: list[int]) -> dict:
+    """createMultiBody's link arguments for links that only draw: one per visual shape, fixed
+    at the base's frame, 1 g, no collision — a colour of its own for each (a knob, a yolk)."""
+    count = len(visual_shapes)
+    return {"linkMasses": [0.001] * count, "linkCollisionShapeIndices": [-1] * count,
+            "linkVisualShapeIndices": visual_shapes, "linkPositions": [(0, 0, 0)] * count,
+            "linkOrientations": [(0, 0, 0, 1)] * count, "linkInertialFramePositions": [(0, 0, 0)] * count,
+            "linkInertialFrameOrientations": [(0, 0, 0, 1)] * count, "linkParentIndices": [0] * count,
+            "linkJointTypes": [pybullet.JOINT_FIXED] * count, "linkJointAxis": [(0, 0, 1)] * count}
 
 
 def _pan_pieces(spec: PanSpec, rim_segments: int) -> list[Piece]:
@@ -205,11 +209,7 @@ def add_egg(client: int, spec: EggSpec, position: tuple[float, float, float]) ->
                                       physicsClientId=client)
     body = pybullet.createMultiBody(
         spec.mass_kg, collision, white, (position[0], position[1], position[2] + spec.thickness_m / 2),
-        linkMasses=[0.001], linkCollisionShapeIndices=[-1], linkVisualShapeIndices=[yolk],
-        linkPositions=[(0, 0, 0)], linkOrientations=[(0, 0, 0, 1)],
-        linkInertialFramePositions=[(0, 0, 0)], linkInertialFrameOrientations=[(0, 0, 0, 1)],
-        linkParentIndices=[0], linkJointTypes=[pybullet.JOINT_FIXED], linkJointAxis=[(0, 0, 1)],
-        physicsClientId=client)
+        **_drawing_links([yolk]), physicsClientId=client)
     return _finish(client, body, spec.friction)
 
 
