@@ -26,7 +26,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import folder_table  # noqa: E402  (sibling bench scripts)
 import plots  # noqa: E402
 
-from executive.bench import run_trial  # noqa: E402
+from executive.bench import TrialJob, run_trial  # noqa: E402
 from executive.loader import PERCEPTION_MODES, load_task  # noqa: E402
 from executive.runner import RunOptions, run_task  # noqa: E402
 from sims.scenes.insertion import sample_params as sample_insertion  # noqa: E402
@@ -45,8 +45,8 @@ def folder_params(folder: int, trial: int):
 
 def folder_trial(job: tuple[int, int, str]) -> dict:
     folder, trial, perception = job
-    record = run_trial((str(FOLDER_TASK), trial, True, "runs/results/folder", perception,
-                        folder_params(folder, trial)))
+    record = run_trial(TrialJob(str(FOLDER_TASK), trial, True, "runs/results/folder", perception,
+                                scene_params=folder_params(folder, trial)))
     return {"folder": folder, "trial": trial, "success": record["success"],
             "motions": sum(record["attempts"].values()), "attempts": record["attempts"],
             "attempt_log": record["attempt_log"],
@@ -93,8 +93,8 @@ def main() -> None:
         states = pool.map(folder_table.insert_once, table_jobs)
         folder_runs = pool.map(folder_trial, [(i, t, args.perception) for i in range(args.folders)
                                               for t in range(args.trials_per_folder)])
-        egg = {mode: pool.map(run_trial, [(str(EGG_TASK), seed, mode == "recovery", "runs/results/egg",
-                                           args.perception)
+        egg = {mode: pool.map(run_trial, [TrialJob(str(EGG_TASK), seed, mode == "recovery", "runs/results/egg",
+                                                   args.perception)
                                           for seed in range(args.egg_seeds)])
                for mode in ("open loop", "recovery")}
     width = len(folder_table.ANGLES_DEG)

@@ -39,6 +39,12 @@ def theta_argument(theta: np.ndarray):
     return float(theta[0]) if theta.size == 1 else theta.copy()
 
 
+def _pair_ports(step: StepSpec) -> dict[str, str]:
+    """The step and the two regions its check looks at (roles A, B of the template's pair)."""
+    region_a, region_b = (step.bindings[role] for role in step.template.check.pair)
+    return {"step": step.id, "A": region_a, "B": region_b}
+
+
 class SkillAction(py_trees.behaviour.Behaviour):
     """Runs a scene skill with the step's current Θ. Ports: the step's ``skill``."""
 
@@ -49,6 +55,11 @@ class SkillAction(py_trees.behaviour.Behaviour):
         self.takes_theta = takes_theta
         self.blackboard = step_blackboard(self, step, reads=("theta",))
         self.skill = None
+
+    @property
+    def ports(self) -> dict[str, str]:
+        """What this node is given, as text: logged with the tree, exported as BT.CPP ports."""
+        return {"step": self.step.id, "skill": self.skill_name}
 
     def initialise(self) -> None:
         if self.takes_theta:
@@ -96,6 +107,10 @@ class Look(py_trees.behaviour.Behaviour):
         self.step, self.context = step, context
         self.blackboard = step_blackboard(self, step, writes=("look_before",))
 
+    @property
+    def ports(self) -> dict[str, str]:
+        return _pair_ports(self.step)
+
     def update(self) -> Status:
         region_a, region_b = (self.step.bindings[role] for role in self.step.template.check.pair)
         self.blackboard.look_before = self.context.eye.centroids_on_plane(
@@ -113,6 +128,12 @@ class HierarchyCheck(py_trees.behaviour.Behaviour):
         self.step, self.context = step, context
         self.blackboard = step_blackboard(self, step, reads=("attempt",),
                                           writes=("relation", "delta_m", "delta_norm_m"))
+
+    @property
+    def ports(self) -> dict[str, str]:
+        check = self.step.template.check
+        return {**_pair_ports(self.step), "expect": check.expect.value if check.expect else "",
+                "goal": check.goal, "delta0_m": str(self.step.params["delta0_m"])}
 
     def update(self) -> Status:
         check = self.step.template.check
@@ -154,6 +175,10 @@ class AccompanyCheck(py_trees.behaviour.Behaviour):
         self.step, self.context = step, context
         self.blackboard = step_blackboard(self, step, reads=("attempt", "look_before"),
                                           writes=("relation", "delta_m", "delta_norm_m"))
+
+    @property
+    def ports(self) -> dict[str, str]:
+        return {**_pair_ports(self.step), "delta0_m": str(self.step.params["delta0_m"])}
 
     def update(self) -> Status:
         region_a, region_b = (self.step.bindings[role] for role in self.step.template.check.pair)

@@ -3,7 +3,12 @@ attempts per success, and how often the camera's S agreed with the segmentation'
 
 Trials run in worker processes, each with its own simulator. Each finished trial is appended
 to ``trials.jsonl`` in the output folder at once, so a killed bench loses no finished trial; a
-trial that crashes counts as a failure with its reason.
+trial that crashes counts as a failure with its reason. At the end ``bench.json`` holds the
+summary and the tree (for ``executive report``); with ``keep_logs`` every trial also keeps its
+log and check pictures in ``seed<N>/``.
+
+The tree's verdict is scored against the ground truth: a *false success* is a trial the tree
+called a success that the world says is not (the worst outcome), a *false failure* the reverse.
 """
 
 from __future__ import annotations
@@ -18,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 import py_trees
+from tqdm import tqdm
 
 from executive.loader import load_task
 from executive.runner import RunOptions, run_task
@@ -31,37 +37,54 @@ class BenchOptions:
     recovery: bool = True
     out_dir: Path = Path("runs/bench")
     perception: str | None = None  # overrides the task's: oracle or tracked
+    keep_logs: bool = False  # each trial's log and check pictures in out_dir/seed<N>/
 
 
-def run_trial(job: tuple) -> dict:
-    """One trial, never raising: its outcome, attempts and checks, or the crash's reason.
+@dataclass(frozen=True)
+class TrialJob:
+    """One trial, as sent to a worker. perception: None keeps the task's; scene_params: the
+    scene's parameters instead of drawing them from the seed; keep_logs: keep its log and
+    pictures in out_dir/seed<N>/."""
 
-    job: (task path, seed, recovery, output folder, perception or None[, scene parameters]).
-    """
-    task_path, seed, recovery, out_dir, perception, *scene_params = job
+    task_path: str
+    seed: int
+    recovery: bool = True
+    out_dir: str = "runs/bench"
+    perception: str | None = None
+    keep_logs: bool = False
+    scene_params: object | None = None
+
+
+def run_trial(job: TrialJob) -> dict:
+    """One trial, never raising: its outcome, attempts and checks, or the crash's reason."""
+    task_path, seed, recovery, out_dir, perception = (job.task_path, job.seed, job.recovery, job.out_dir,
+                                                      job.perception)
+    keep_logs = job.keep_logs
     try:
         py_trees.blackboard.Blackboard.clear()
         task = load_task(task_path)
         if perception:
             task = replace(task, perception=perception)
         result = run_task(task, RunOptions(seed=seed, out_dir=Path(out_dir) / f"seed{seed}", recovery=recovery,
-                                           save_frames=False, log_ticks=False,
-                                           scene_params=scene_params[0] if scene_params else None))
+                                           save_frames=keep_logs, log_ticks=keep_logs,
+                                           scene_params=job.scene_params))
     except Exception as error:  # a crash is a failed trial with its reason, not a lost one
         return {"seed": seed, "status": "crash", "success": False, "tree_success": False,
                 "reason": f"{type(error).__name__}: {error}",
                 "where": traceback.format_exc(limit=-1).strip().splitlines()[-2:], "attempts": {}, "attempt_log": [],
-                "checks": []}
+                "checks": [], "coverage": {}, "tree": []}
     attempts = Counter(record["step"] for record in result.attempts)
     checks = [{"step": c["step"], "relation": c["relation"], "delta_m": c["delta_m"],
-               "true_relation": c["ground_truth"].get("relation"), "true_delta_m": c["ground_truth"].get("delta_m")}
+               "true_relation": c["ground_truth"].get("relation"), "true_delta_m": c["ground_truth"].get("delta_m"),
+               "conclusive": (c.get("evidence") or {}).get("conclusive", True)}
               for c in result.checks if "ground_truth" in c]
     attempt_log = [{"step": a["step"], "attempt": a["attempt"], "theta": a["theta"], "relation": a["relation"],
                     "outcome": a["outcome"]} for a in result.attempts]
     return {"seed": seed, "status": result.status, "success": result.success_ground_truth,
             "tree_success": result.status == "success", "reason": result.reason,
             "attempts": dict(attempts), "attempt_log": attempt_log, "checks": checks, "time_s": result.time_s,
-            "ground_truth": result.ground_truth}
+            "ground_truth": result.ground_truth, "coverage": result.coverage, "tree": result.tree,
+            "log": str(result.log_path) if keep_logs else None}
 
 
 def summarise(records: list[dict], task_name: str, recovery: bool) -> dict:
@@ -72,6 +95,9 @@ def summarise(records: list[dict], task_name: str, recovery: bool) -> dict:
     for check in checks:
         by_truth.setdefault(check["true_relation"], []).append(check["relation"] == check["true_relation"])
     failures = Counter(r["reason"] if r["status"] == "crash" else r["status"] for r in records if not r["success"])
+    false_success = [r["seed"] for r in records if r["tree_success"] and not r["success"]]
+    false_failure = [r["seed"] for r in records if r["status"] == "failure" and r["success"]]
+    cannot_tell = [r["seed"] for r in records if any(not c.get("conclusive", True) for c in r["checks"])]
     return {
         "task": task_name, "recovery": recovery, "trials": trials, "successes": len(successes),
         "success_rate": round(len(successes) / trials, 4) if trials else 0.0,
@@ -83,6 +109,11 @@ def summarise(records: list[dict], task_name: str, recovery: bool) -> dict:
         "estimator_agreement_by_true_state": {state: {"checks": len(v), "agreement": round(sum(v) / len(v), 4)}
                                               for state, v in sorted(by_truth.items())},
         "checks": len(checks), "failures": dict(failures),
+        "false_success": len(false_success), "false_success_seeds": false_success,
+        "false_failure": len(false_failure), "false_failure_seeds": false_failure,
+        "cannot_tell": sum(not c.get("conclusive", True) for r in records for c in r["checks"]),
+        "cannot_tell_seeds": cannot_tell,
+        "crashes": sum(r["status"] == "crash" for r in records),
         "median_delta_error_mm": _median_delta_error_mm(checks),
     }
 
@@ -99,28 +130,25 @@ def run_bench(task_path: Path, options: BenchOptions) -> dict:
     perception = options.perception or task.perception
     out_dir = Path(options.out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    jobs = [(str(task_path), options.seed + index, options.recovery, str(out_dir), options.perception)
-            for index in range(options.trials)]
+    jobs = [TrialJob(str(task_path), options.seed + index, options.recovery, str(out_dir), options.perception,
+                     options.keep_logs) for index in range(options.trials)]
     records = []
     with (out_dir / "trials.jsonl").open("w", encoding="utf-8") as log, \
-            get_context("spawn").Pool(options.workers) as pool:
+            get_context("spawn").Pool(options.workers) as pool, \
+            tqdm(total=options.trials, unit="trial", file=sys.stderr, dynamic_ncols=True,
+                 desc=task.name) as progress:
         for record in pool.imap_unordered(run_trial, jobs):
             records.append(record)
             log.write(json.dumps(record) + "\n")
             log.flush()
-            _progress(len(records), options.trials, sum(r["success"] for r in records))
-    print(file=sys.stderr)
+            progress.set_postfix(succeeded=sum(r["success"] for r in records), refresh=False)
+            progress.update()
     records.sort(key=lambda r: r["seed"])
     summary = summarise(records, task.name, options.recovery)
     summary["perception"] = perception
+    tree = next((r["tree"] for r in records if r.get("tree")), [])
+    (out_dir / "bench.json").write_text(json.dumps({"summary": summary, "tree": tree}, indent=1), encoding="utf-8")
     return summary
-
-
-def _progress(done: int, total: int, successes: int, width: int = 30) -> None:
-    filled = round(width * done / total)
-    sys.stderr.write(f"\r[{'#' * filled}{'.' * (width - filled)}] {done}/{total} trials, "
-                     f"{successes} succeeded")
-    sys.stderr.flush()
 
 
 def table(summary: dict) -> str:
@@ -133,5 +161,13 @@ def table(summary: dict) -> str:
              for state, v in summary["estimator_agreement_by_true_state"].items()]
     if summary["median_delta_error_mm"] is not None:
         rows.append(("δ against rendered regions", f"median error {summary['median_delta_error_mm']} mm"))
+    rows += [("false successes (tree: done; world: not)", _seeds(summary, "false_success")),
+             ("false failures (tree: failed; world: done)", _seeds(summary, "false_failure")),
+             ("checks that could not tell", _seeds(summary, "cannot_tell"))]
     rows += [(f"failures: {reason}", count) for reason, count in summary["failures"].items()]
     return "\n".join(f"{name:32s} {value}" for name, value in rows)
+
+
+def _seeds(summary: dict, key: str) -> str:
+    seeds = summary[f"{key}_seeds"]
+    return f"{summary[key]}" + (f" (seeds {', '.join(map(str, seeds))})" if seeds else "")

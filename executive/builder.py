@@ -75,6 +75,13 @@ def build_tree(task: TaskSpec, context: RunContext) -> py_trees.behaviour.Behavi
                                         children=build_items(task.items or task.steps, context))
 
 
+def task_structure(task: TaskSpec) -> list[dict]:
+    """The tree a task builds, as ``structure`` lists it, without a world: nodes only read the
+    scene and the camera when they tick."""
+    nodes, _ = structure(build_tree(task, RunContext(scene=None, eye=None)))
+    return nodes
+
+
 def preorder(root: py_trees.behaviour.Behaviour) -> list[py_trees.behaviour.Behaviour]:
     """The root, then each child's subtree in order (py_trees' iterate() is post-order)."""
     ordered = [root]
@@ -85,10 +92,12 @@ def preorder(root: py_trees.behaviour.Behaviour) -> list[py_trees.behaviour.Beha
 
 def structure(root: py_trees.behaviour.Behaviour) -> tuple[list[dict], dict]:
     """The tree as a list of nodes with stable ids (n0 the root, then depth first), and the map
-    from py_trees' ids to them."""
+    from py_trees' ids to them. Each node has its ports (what it is given, as text; none for
+    py_trees' own composites)."""
     ordered = preorder(root)
     ids = {behaviour.id: f"n{index}" for index, behaviour in enumerate(ordered)}
     nodes = [{"id": ids[behaviour.id], "name": behaviour.name, "type": type(behaviour).__name__,
-              "parent": ids[behaviour.parent.id] if behaviour.parent is not None else None}
+              "parent": ids[behaviour.parent.id] if behaviour.parent is not None else None,
+              "ports": dict(getattr(behaviour, "ports", {}))}
              for behaviour in ordered]
     return nodes, ids

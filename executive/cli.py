@@ -1,4 +1,5 @@
-"""The command line: ``executive run | validate | inspect | ops | bench`` (also ``python -m executive``).
+"""The command line: ``executive run | validate | inspect | view | export | ops | bench | report``
+(also ``python -m executive``).
 
 Exit codes: 0 the tree succeeded (or the files are valid), 1 the tree failed, 2 bad input —
 printed as ``PATH:LINE:COL: message``, never as a traceback.
@@ -57,6 +58,16 @@ def _parser() -> argparse.ArgumentParser:
     inspect = commands.add_parser("inspect", help="show a run's tree at a tick and its attempts")
     inspect.add_argument("log", type=Path, metavar="LOG")
     inspect.add_argument("--tick", type=int, default=None, help="the tick to draw (default: the last)")
+    view = commands.add_parser("view", help="write a run as one self-contained HTML page")
+    view.add_argument("log", type=Path, metavar="LOG")
+    view.add_argument("-o", "--output", type=Path, default=None, metavar="PAGE.html",
+                      help="where to write it (default: view.html beside the log)")
+    export = commands.add_parser("export", help="a run as a Groot2 .btlog, or a tree as BehaviorTree.CPP 4 XML")
+    export.add_argument("source", type=Path, metavar="LOG|TASK.yaml",
+                        help="a run's log (btlog or xml), or a task file (xml)")
+    export.add_argument("--format", choices=("btlog", "xml"), required=True)
+    export.add_argument("-o", "--output", type=Path, default=None, metavar="FILE",
+                        help="where to write it (default: btlog beside the log as tree.btlog; xml to stdout)")
     commands.add_parser("ops", help="list the eight operation templates")
     bench = commands.add_parser("bench", help="many seeded trials: success rates, attempts, agreement")
     bench.add_argument("task", type=Path, metavar="TASK.yaml")
@@ -67,7 +78,13 @@ def _parser() -> argparse.ArgumentParser:
     bench.add_argument("--out", type=Path, default=None, help="output folder (default runs/bench-<task>)")
     bench.add_argument("--perception", choices=("tracked", "oracle"), default=None,
                        help="regions tracked from frames, or rendered alone (default: the task's, else tracked)")
+    bench.add_argument("--keep-logs", action="store_true",
+                       help="keep every trial's log and check pictures (for executive report's links)")
     bench.add_argument("--json", action="store_true", help="end with one JSON line of the summary")
+    report = commands.add_parser("report", help="one HTML page over a bench's folder")
+    report.add_argument("bench_dir", type=Path, metavar="BENCH_DIR", help="the folder bench --out wrote")
+    report.add_argument("-o", "--output", type=Path, default=None, metavar="PAGE.html",
+                        help="where to write it (default: report.html in BENCH_DIR)")
     return parser
 
 
@@ -75,7 +92,7 @@ def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     with _quiet_native_output():
         importlib.import_module("executive.runner")  # imports PyBullet, which prints
-    from executive.inspect import LogError
+    from executive.log import LogError
     try:
         return _COMMANDS[args.command](args)
     except (TaskFileError, LogError) as error:
@@ -107,8 +124,48 @@ def _validate(args: argparse.Namespace) -> int:
 
 
 def _inspect(args: argparse.Namespace) -> int:
-    from executive.inspect import render
+    from executive.inspection import render
     print(render(args.log, args.tick))
+    return EXIT_SUCCESS
+
+
+def _view(args: argparse.Namespace) -> int:
+    from executive.view import write_page
+    print(f"page: {write_page(args.log, args.output)}")
+    return EXIT_SUCCESS
+
+
+def _export(args: argparse.Namespace) -> int:
+    from executive.btlog import tree_xml, write_btlog
+    from executive.timeline import load_timeline
+    if args.source.suffix in (".yaml", ".yml"):
+        if args.format != "xml":
+            print(f"{args.source}:1:1: a task file exports as --format xml; a run's log as btlog or xml",
+                  file=sys.stderr)
+            return EXIT_BAD_INPUT
+        from executive.builder import task_structure
+        from executive.loader import load_task
+        task = load_task(args.source)
+        text = tree_xml(task_structure(task), task.name)
+    else:
+        timeline = load_timeline(args.source)
+        if args.format == "btlog":
+            out = args.output or args.source.parent / "tree.btlog"
+            print(f"btlog: {write_btlog(timeline, out)} ({len(timeline.nodes)} nodes; Groot2's free "
+                  f"edition replays trees of up to 20)")
+            return EXIT_SUCCESS
+        text = tree_xml(timeline.nodes, timeline.header["task"])
+    if args.output is None:
+        print(text)
+    else:
+        args.output.write_text(text + "\n", encoding="utf-8")
+        print(f"xml: {args.output}")
+    return EXIT_SUCCESS
+
+
+def _report(args: argparse.Namespace) -> int:
+    from executive.report import write_report
+    print(f"page: {write_report(args.bench_dir, args.output)}")
     return EXIT_SUCCESS
 
 
@@ -143,15 +200,17 @@ def _bench(args: argparse.Namespace) -> int:
     out = args.out or Path("runs") / f"bench-{args.task.stem}-{mode}"
     summary = run_bench(args.task, BenchOptions(trials=args.trials, seed=args.seed, workers=args.workers,
                                                 recovery=not args.no_recovery, out_dir=out,
-                                                perception=args.perception))
+                                                perception=args.perception, keep_logs=args.keep_logs))
     print(table(summary))
     print(f"trials: {out / 'trials.jsonl'}")
+    print(f"see it: executive report {out}")
     if args.json:
         print(json.dumps(summary))
     return EXIT_SUCCESS
 
 
-_COMMANDS = {"ops": _ops, "validate": _validate, "inspect": _inspect, "run": _run, "bench": _bench}
+_COMMANDS = {"ops": _ops, "validate": _validate, "inspect": _inspect, "view": _view, "export": _export,
+             "run": _run, "bench": _bench, "report": _report}
 
 
 if __name__ == "__main__":

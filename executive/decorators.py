@@ -43,6 +43,11 @@ class PolicyLoop(py_trees.decorators.Decorator):
         self._learnt: tuple[np.ndarray, float] | None = None
 
     @property
+    def ports(self) -> dict[str, str]:
+        """What this node is given, as text: logged with the tree, exported as BT.CPP ports."""
+        return {"step": self.step.id, "algorithm": self.algorithm, "max_attempts": str(self.max_attempts)}
+
+    @property
     def max_attempts(self) -> int:
         return int(self.step.params["max_attempts"]) if self.context.recovery else 1
 
@@ -126,6 +131,11 @@ class GroupRetry(py_trees.decorators.Decorator):
         super().__init__(name=name, child=child)
         self.group, self.context = group, context
         self.attempt = 1
+
+    @property
+    def ports(self) -> dict[str, str]:
+        return {"group": self.group.id,
+                "num_attempts": str(self.group.max_attempts if self.context.recovery else 1)}
 
     def initialise(self) -> None:
         self.attempt = 1

@@ -7,6 +7,7 @@ raises TaskFileError at the offending line and column, naming the valid choices.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -24,14 +25,38 @@ CHECK_KINDS = ("hierarchy", "accompany")
 GOALS = ("aligned", "apart")
 DELTA_COMPONENTS = ("x", "y")
 MAX_INCLUDE_DEPTH = 16
+MAX_TICKS_RANGE = (1, 10_000_000)
+GROUP_ATTEMPTS_RANGE = (1, 50)
+PLANE_Z_RANGE_M = (-1.0, 2.0)
+OP_NUMBERS = (1, 8)
+
+
+@dataclass(frozen=True)
+class Keys:
+    """The keys a mapping in a file must and may have: what the loader accepts, and what
+    executive.schema turns into the JSON Schemas editors complete from (one source for both)."""
+
+    required: tuple[str, ...]
+    optional: tuple[str, ...] = ()
+
+
+OP_KEYS = Keys(("format", "op", "name", "summary", "change", "roles", "check", "algorithm", "parameters", "tree"))
+CHECK_KEYS = Keys(("kind", "pair", "goal"), ("expect",))
+PARAM_SPEC_KEYS = Keys(("default", "description"), ("min", "max", "integer", "vector"))
+TASK_KEYS = Keys(("format", "task", "scene", "success", "steps"), ("perception", "max_ticks"))
+GROUP_KEYS = Keys(("id", "steps"), ("max_attempts",))
+STEP_KEYS = Keys(("op", "bind", "skill"), ("id", "recovery", "params", "delta"))
+DELTA_KEYS = Keys((), ("plane_z_m", "components", "goal_offset_m"))
 
 
 def _source(node: Located) -> Source:
     return Source(node.path, node.line, node.column)
 
 
-def _mapping(node: Located, what: str, required: tuple[str, ...], optional: tuple[str, ...] = ()
+def _mapping(node: Located, what: str, required: tuple[str, ...] | Keys, optional: tuple[str, ...] = ()
              ) -> dict[str, Located]:
+    if isinstance(required, Keys):
+        required, optional = required.required, required.optional
     if not isinstance(node.value, dict):
         raise node.error(f"{what} must be a mapping, got {_kind(node.value)}")
     allowed = required + optional
@@ -85,11 +110,9 @@ def _format(root: dict[str, Located], expected: str) -> None:
 
 def load_op_template(path: str | Path) -> OpTemplate:
     node = load_located(path)
-    root = _mapping(node, "an operation template",
-                    ("format", "op", "name", "summary", "change", "roles", "check", "algorithm",
-                     "parameters", "tree"))
+    root = _mapping(node, "an operation template", OP_KEYS)
     _format(root, OP_FORMAT)
-    number = _number(root["op"], "op", 1, 8, integer=True)
+    number = _number(root["op"], "op", *OP_NUMBERS, integer=True)
     algorithm = _choice(root["algorithm"], "algorithm", tuple(ALGORITHM_PARAMS))
     wanted = "alg2" if number in (7, 8) else "alg1"
     if algorithm != wanted:
@@ -111,7 +134,7 @@ def load_op_template(path: str | Path) -> OpTemplate:
 
 
 def _check(node: Located, roles: tuple[str, ...]) -> CheckSpec:
-    fields = _mapping(node, "check", ("kind", "pair", "goal"), ("expect",))
+    fields = _mapping(node, "check", CHECK_KEYS)
     kind = _choice(fields["kind"], "check kind", CHECK_KINDS)
     pair_node = fields["pair"]
     if not isinstance(pair_node.value, list) or len(pair_node.value) != 2:
@@ -127,8 +150,7 @@ def _check(node: Located, roles: tuple[str, ...]) -> CheckSpec:
 
 
 def _param_spec(name: str, node: Located) -> ParamSpec:
-    fields = _mapping(node, f"parameter {name!r}", ("default", "description"),
-                      ("min", "max", "integer", "vector"))
+    fields = _mapping(node, f"parameter {name!r}", PARAM_SPEC_KEYS)
     integer = bool(fields["integer"].value) if "integer" in fields else False
     vector = bool(fields["vector"].value) if "vector" in fields else False
     minimum = _number(fields["min"], f"{name}.min") if "min" in fields else None
@@ -195,14 +217,13 @@ def load_task(path: str | Path, templates: dict[str, OpTemplate] | None = None) 
 
 def _load_task(path: Path, templates: dict[str, OpTemplate], stack: tuple[Path, ...]) -> TaskSpec:
     node = load_located(path)
-    root = _mapping(node, "a task", ("format", "task", "scene", "success", "steps"),
-                    ("perception", "max_ticks"))
+    root = _mapping(node, "a task", TASK_KEYS)
     _format(root, TASK_FORMAT)
     scene_name = _choice(root["scene"], "scene", SCENES)
     scene = SCENES[scene_name]
     perception = _choice(root["perception"], "perception", PERCEPTION_MODES) if "perception" in root \
         else PERCEPTION_MODES[0]
-    max_ticks = _number(root["max_ticks"], "max_ticks", 1, 10_000_000, integer=True) \
+    max_ticks = _number(root["max_ticks"], "max_ticks", *MAX_TICKS_RANGE, integer=True) \
         if "max_ticks" in root else 60_000
     includes: list[str] = []
     items = _items(root["steps"], path, scene_name, scene, templates, stack, includes)
@@ -231,9 +252,8 @@ def _items(node: Located, path: Path, scene_name: str, scene, templates, stack: 
             items.extend(included.items)
             includes.append(included.source.path)
         elif isinstance(item.value, dict) and "group" in item.value:
-            group = _mapping(_mapping(item, "a group item", ("group",))["group"], "a group",
-                             ("id", "steps"), ("max_attempts",))
-            attempts = _number(group["max_attempts"], "max_attempts", 1, 50, integer=True) \
+            group = _mapping(_mapping(item, "a group item", ("group",))["group"], "a group", GROUP_KEYS)
+            attempts = _number(group["max_attempts"], "max_attempts", *GROUP_ATTEMPTS_RANGE, integer=True) \
                 if "max_attempts" in group else 1
             items.append(GroupSpec(id=_string(group["id"], "id"), max_attempts=int(attempts),
                                    items=tuple(_items(group["steps"], path, scene_name, scene, templates,
@@ -274,7 +294,7 @@ def _include(item: Located, path: Path, scene_name: str, templates, stack: tuple
 
 
 def _step(node: Located, templates: dict[str, OpTemplate], scene) -> StepSpec:
-    fields = _mapping(node, "a step", ("op", "bind", "skill"), ("id", "recovery", "params", "delta"))
+    fields = _mapping(node, "a step", STEP_KEYS)
     template = templates[_choice(fields["op"], "operation", templates)]
     bind_node = fields["bind"]
     bindings = {role: _choice(value, f"region for role {role}", scene.regions)
@@ -296,7 +316,7 @@ def _step(node: Located, templates: dict[str, OpTemplate], scene) -> StepSpec:
 
 
 def _delta(node: Located) -> DeltaSpec:
-    fields = _mapping(node, "delta", (), ("plane_z_m", "components", "goal_offset_m"))
+    fields = _mapping(node, "delta", DELTA_KEYS)
     components: tuple[str, ...] = ()
     if "components" in fields:
         if not isinstance(fields["components"].value, list):
@@ -311,7 +331,7 @@ def _delta(node: Located) -> DeltaSpec:
         if not isinstance(items, list) or len(items) != 2:
             raise fields["goal_offset_m"].error("goal_offset_m must be a list of two numbers [x, y]")
         goal = tuple(float(_number(item, "goal_offset_m")) for item in items)
-    plane = float(_number(fields["plane_z_m"], "plane_z_m", -1.0, 2.0)) if "plane_z_m" in fields else 0.0
+    plane = float(_number(fields["plane_z_m"], "plane_z_m", *PLANE_Z_RANGE_M)) if "plane_z_m" in fields else 0.0
     return DeltaSpec(plane_z_m=plane, components=components, goal_offset_m=goal)
 
 

@@ -73,3 +73,25 @@ def read_log(path: Path) -> tuple[list[dict], str | None]:
             else:
                 raise ValueError(f"{path}:{number}: not a JSON line") from None
     return records, warning
+
+
+class LogError(Exception):
+    """The file is not a tree status log; says why (PATH:LINE:COL: message)."""
+
+
+def load(path: Path) -> tuple[dict, list[dict], dict | None, str | None]:
+    """header, tick lines, outcome line (None for a run that was cut off), warning."""
+    path = Path(path)
+    if not path.exists():
+        raise LogError(f"{path}:1:1: no such file")
+    try:
+        records, warning = read_log(path)
+    except (ValueError, UnicodeDecodeError) as error:
+        raise LogError(str(error)) from None
+    except OSError as error:
+        raise LogError(f"{path}:1:1: cannot read the log: {error.strerror or error}") from None
+    if not records or records[0].get("type") != "header" or records[0].get("format") != LOG_FORMAT:
+        raise LogError(f"{path}:1:1: not a tree status log (its first line must be a {LOG_FORMAT} header)")
+    ticks = [r for r in records if r.get("type") == "tick"]
+    outcome = next((r for r in records if r.get("type") == "outcome"), None)
+    return records[0], ticks, outcome, warning

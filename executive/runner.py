@@ -48,7 +48,8 @@ class RunOptions:
 class RunResult:
     """status: success, failure, tick_limit, fault or interrupted. success_ground_truth: the
     task's own ground-truth predicate at the end. checks: every check (with the true relation,
-    labelled ground truth); attempts: every policy-loop attempt."""
+    labelled ground truth); attempts: every policy-loop attempt. tree: the nodes as the log's
+    header lists them; coverage: each node id's [ran, succeeded, failed] over the run."""
 
     status: str
     ticks: int
@@ -60,6 +61,8 @@ class RunResult:
     checks: list[dict] = field(default_factory=list)
     attempts: list[dict] = field(default_factory=list)
     reason: str = ""
+    tree: list[dict] = field(default_factory=list)
+    coverage: dict[str, list[bool]] = field(default_factory=dict)
 
 
 def versions() -> dict[str, str]:
@@ -85,6 +88,8 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
         log.close()
         raise
     checks, attempts = [], []
+    nodes: list[dict] = []
+    visited: VisitedNodes | None = None
     status, reason, tick = "interrupted", "", 0
     try:
         context = RunContext(scene=scene, eye=_eye(task, entry, scene, frames_dir, options.seed),
@@ -109,6 +114,7 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
         for tick in range(1, task.max_ticks + 1):
             context.events.clear()
             tree.tick()
+            visited.cover()
             frames = []
             for event in context.events:
                 if event["event"] == "check":
@@ -157,7 +163,8 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
         log.close()
     return RunResult(status=status, ticks=tick, time_s=time_s, ground_truth=truth,
                      success_ground_truth=success_truth, log_path=log.path, frames_dir=frames_dir,
-                     checks=checks, attempts=attempts, reason=reason)
+                     checks=checks, attempts=attempts, reason=reason, tree=nodes,
+                     coverage=visited.coverage if visited is not None else {})
 
 
 def _eye(task: TaskSpec, entry, scene, frames_dir: Path | None, seed: int) -> Eye:
@@ -174,12 +181,22 @@ def _eye(task: TaskSpec, entry, scene, frames_dir: Path | None, seed: int) -> Ey
 
 
 class VisitedNodes(py_trees.visitors.VisitorBase):
-    """Collects the nodes a tick visits, for that tick's log line: [id, status, message] each."""
+    """Collects the nodes a tick visits, for that tick's log line: [id, status, message] each;
+    and, over the run, whether each node ran, succeeded and failed (``coverage``)."""
 
     def __init__(self, ids: dict) -> None:
         super().__init__(full=False)
         self._ids = ids
         self._visited: list = []
+        self.coverage: dict[str, list[bool]] = {node_id: [False, False, False] for node_id in ids.values()}
+
+    def cover(self) -> None:
+        """Adds this tick's visits to ``coverage`` (call after each tick)."""
+        for behaviour in self._visited:
+            ran_succeeded_failed = self.coverage[self._ids[behaviour.id]]
+            ran_succeeded_failed[0] = True
+            ran_succeeded_failed[1] |= behaviour.status is Status.SUCCESS
+            ran_succeeded_failed[2] |= behaviour.status is Status.FAILURE
 
     def initialise(self) -> None:
         self._visited = []

@@ -5,7 +5,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from executive.bench import run_trial, summarise
+from executive.bench import TrialJob, run_trial, summarise
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -22,6 +22,13 @@ def test_bench_cli_ends_with_the_json_summary_and_keeps_every_trial(tmp_path):
     assert summary["trials"] == 2 and summary["successes"] == 2
     trials = [json.loads(line) for line in (tmp_path / "trials.jsonl").read_text().splitlines()]
     assert sorted(t["seed"] for t in trials) == [2, 3]
+    # the verdict scored against the ground truth, with the seeds of each kind of mistake
+    assert summary["false_success"] == len(summary["false_success_seeds"]) == \
+        sum(t["tree_success"] and not t["success"] for t in trials)
+    assert "false_failure" in summary and "cannot_tell" in summary
+    bench = json.loads((tmp_path / "bench.json").read_text())
+    assert bench["summary"]["trials"] == 2 and bench["tree"][0]["id"] == "n0"
+    assert all(t["coverage"]["n0"][0] for t in trials)  # the root ran in every trial
     assert all(t["checks"] and all(c["true_relation"] for c in t["checks"]) for t in trials)
     for trial in trials:  # one entry per attempt, Θ as it was tried, the last one ending the step
         log = trial["attempt_log"]
@@ -31,7 +38,7 @@ def test_bench_cli_ends_with_the_json_summary_and_keeps_every_trial(tmp_path):
 
 
 def test_a_trial_that_crashes_is_a_failure_with_its_reason(tmp_path):
-    record = run_trial((str(tmp_path / "missing.yaml"), 0, True, str(tmp_path), None))
+    record = run_trial(TrialJob(str(tmp_path / "missing.yaml"), 0, out_dir=str(tmp_path)))
     assert record["status"] == "crash" and not record["success"]
     assert "no such file" in record["reason"]
     summary = summarise([record], "t", True)

@@ -6,25 +6,16 @@ import signal
 import subprocess
 import sys
 import time
-from dataclasses import replace
 from pathlib import Path
 
 import py_trees
 import pytest
 
-from executive.inspect import render
+from executive.inspection import render
 from executive.loader import load_task
 from executive.runner import RunOptions, run_task
 
 ROOT = Path(__file__).resolve().parents[2]
-
-
-@pytest.fixture(scope="module")
-def lid_run(tmp_path_factory):
-    py_trees.blackboard.Blackboard.clear()
-    out = tmp_path_factory.mktemp("lid_run")
-    task = replace(load_task(ROOT / "trees" / "tasks" / "lid_on_pan.yaml"), perception="oracle")
-    return run_task(task, RunOptions(seed=2, out_dir=out))
 
 
 def test_run_corrects_the_lid_from_the_camera_and_seats_it(lid_run):
@@ -110,3 +101,12 @@ def test_tracked_regions_carry_the_folder_task_to_the_goal(tmp_path):
     assert result.status == "success" and result.success_ground_truth
     assert [check["relation"] for check in result.checks] == ["one_way_down", "mutual"]
     assert all(check["relation"] == check["ground_truth"]["relation"] for check in result.checks)
+
+
+def test_inspect_at_a_tick_lists_only_the_attempts_made_by_then(lid_run):
+    first_attempt_ends = next(line["tick"] for line in map(json.loads, lid_run.log_path.read_text().splitlines())
+                              if line["type"] == "tick" and any(e["event"] == "attempt" for e in line["events"]))
+    rows = lambda text: [line for line in text.splitlines() if line.startswith("cover_pot ")]
+    assert rows(render(lid_run.log_path, tick=first_attempt_ends - 1)) == []
+    assert len(rows(render(lid_run.log_path, tick=first_attempt_ends))) == 1
+    assert len(rows(render(lid_run.log_path))) == len(lid_run.attempts)

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/op.schema.json
 # Op.1 (cover): Place A on B so that A is constrained by B: covering, placing.
 # After it the camera should show: A over B.
 format: contact-executive/op/1

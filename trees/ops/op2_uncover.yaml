@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/op.schema.json
 # Op.2 (uncover): Take A away from B, which constrained it: taking away.
 # After it the camera should show: A and B apart.
 format: contact-executive/op/1

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/op.schema.json
 # Op.3 (place): Move A, which constrains B, so that B is also constrained by C: a part of placing.
 # After it the camera should show: B over C.
 format: contact-executive/op/1

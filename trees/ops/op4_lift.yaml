@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/op.schema.json
 # Op.4 (lift): Move B with A so that B is constrained only by A: lifting.
 # After it the camera should show: B moves with A.
 format: contact-executive/op/1

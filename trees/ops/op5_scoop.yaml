@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/op.schema.json
 # Op.5 (scoop): Catch B with A so that B is constrained by A: scooping, pressing.
 # After it the camera should show: A under B.
 format: contact-executive/op/1

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/op.schema.json
 # Op.6 (withdraw): Set A apart from B so that B is constrained only by C: a part of placing.
 # After it the camera should show: A and B apart.
 format: contact-executive/op/1

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/op.schema.json
 # Op.7 (insert): Make A and B touch on two surfaces, A going into B: inserting, cutting.
 # After it the camera should show: mutual.
 format: contact-executive/op/1

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/op.schema.json
 # Op.8 (envelop): Make A and B touch on two surfaces, A going around B: covering, clipping.
 # After it the camera should show: mutual.
 format: contact-executive/op/1

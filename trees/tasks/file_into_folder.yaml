@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/task.schema.json
 # Put a file into a folder (paper, Experiment 1): Op.7 with Alg. 2. Θ is the right wrist's
 # bend [deg]; the folder's skew decides which bend works, the camera says which way to go.
 format: contact-executive/task/1

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/task.schema.json
 # Take a lid off a pot and set it down beside it: Op.2. A heavy lid can pull out of the grip;
 # the recovery grips harder before the operation is redone.
 format: contact-executive/task/1

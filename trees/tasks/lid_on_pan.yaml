@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/task.schema.json
 # Put a lid on a pot that stands up to 3 cm from where it should: Op.1, Θ = the aim's standoff
 # from the pot's nominal place [m] (x, y); δ from the camera moves the aim onto the pot.
 format: contact-executive/task/1

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/task.schema.json
 # Serve a fried egg (paper, Experiment 2): scoop it from the pan, lift it, put it on the dish,
 # and pull the spatula out from under it. Run: executive run trees/tasks/serve_egg.yaml
 format: contact-executive/task/1

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/task.schema.json
 # Slide a sleeve over a card held in the other hand: Op.8 with Alg. 2, Θ the wrist's bend [deg].
 format: contact-executive/task/1
 task: sleeve_over_card

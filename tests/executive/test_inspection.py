@@ -1,7 +1,7 @@
 """The attempts table pairs each attempt with the check it ended on, and with none when its
 skill failed before the check — also when a group redid the step and its attempts count again."""
 
-from executive.inspect import attempts_table
+from executive.inspection import attempts_table
 
 
 def attempt(number, relation, outcome="retry"):

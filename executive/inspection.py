@@ -1,4 +1,5 @@
-"""Read a tree status log: the tree at a tick as py_trees draws it, and every attempt.
+"""A tree status log as text (``executive inspect``): the tree at a tick as py_trees draws it,
+and the attempts and checks as of that tick — a replay, so later ones are not shown.
 
 The tree is rebuilt from the log's header with stand-in py_trees nodes of the same kinds and
 names, given the statuses of that tick, so py_trees.display draws it exactly as it drew the live
@@ -12,7 +13,8 @@ from pathlib import Path
 import py_trees
 from py_trees.common import Status
 
-from executive.log import LOG_FORMAT, read_log
+from executive.log import LogError
+from executive.timeline import load_timeline
 
 _COMPOSITES = {"Sequence"}
 _DECORATORS = {"PolicyLoop", "GroupRetry"}
@@ -23,40 +25,6 @@ class _Leaf(py_trees.behaviour.Behaviour):
 
     def update(self) -> Status:
         return self.status
-
-
-class LogError(Exception):
-    """The file is not a tree status log; says why."""
-
-
-def load(path: Path) -> tuple[dict, list[dict], dict | None, str | None]:
-    """header, tick lines, outcome line (None for a run that was cut off), warning."""
-    path = Path(path)
-    if not path.exists():
-        raise LogError(f"{path}:1:1: no such file")
-    try:
-        records, warning = read_log(path)
-    except (ValueError, UnicodeDecodeError) as error:
-        raise LogError(str(error)) from None
-    except OSError as error:
-        raise LogError(f"{path}:1:1: cannot read the log: {error.strerror or error}") from None
-    if not records or records[0].get("type") != "header" or records[0].get("format") != LOG_FORMAT:
-        raise LogError(f"{path}:1:1: not a tree status log (its first line must be a {LOG_FORMAT} header)")
-    ticks = [r for r in records if r.get("type") == "tick"]
-    outcome = next((r for r in records if r.get("type") == "outcome"), None)
-    return records[0], ticks, outcome, warning
-
-
-def statuses_at(ticks: list[dict], tick: int) -> dict[str, tuple[str, str]]:
-    """Each node's status and message at ``tick``: a tick line lists the nodes it visited, the
-    others keep what they had."""
-    latest: dict[str, tuple[str, str]] = {}
-    for line in ticks:
-        if line["tick"] > tick:
-            break
-        for node_id, status, message in line["nodes"]:
-            latest[node_id] = (status, message)
-    return latest
 
 
 def stand_in_tree(nodes: list[dict], statuses: dict[str, tuple[str, str]]) -> py_trees.behaviour.Behaviour:
@@ -112,24 +80,28 @@ def _fmt(value) -> str:
 
 
 def render(path: Path, tick: int | None = None) -> str:
-    header, ticks, outcome, warning = load(path)
-    last = ticks[-1]["tick"] if ticks else 0
+    timeline = load_timeline(path)
+    header, outcome, last = timeline.header, timeline.outcome, timeline.last_tick
     tick = last if tick is None else tick
-    if ticks and not 1 <= tick <= last:
+    if timeline.ticks and not 1 <= tick <= last:
         raise LogError(f"{path}: tick {tick} is not in the log (ticks 1 to {last})")
     lines = [f"task {header['task']} ({header['task_file']}), scene {header['scene']}, seed {header['seed']}, "
              f"recovery {'on' if header['recovery'] else 'off'}, regions: {header['regions']}"]
-    if warning:
-        lines.append(f"warning: {warning}")
-    statuses = statuses_at(ticks, tick)
-    time_s = next((t["time_s"] for t in ticks if t["tick"] == tick), 0.0)
+    if timeline.warning:
+        lines.append(f"warning: {timeline.warning}")
+    statuses = {node["id"]: (state.status, state.message) for node in timeline.nodes
+                for state in (timeline.state_at(node["id"], tick),)}
+    time_s = timeline.times_s[timeline.ticks.index(tick)] if tick in timeline.ticks else 0.0
     lines.append(f"\ntree at tick {tick} of {last} ({time_s:.2f} s simulated):")
-    root = stand_in_tree(header["tree"], statuses)
+    root = stand_in_tree(timeline.nodes, statuses)
     lines.append(py_trees.display.unicode_tree(root, show_status=True))
-    lines.append("attempts (S and δ from the camera; truth: the segmentation's relation, ground truth):")
-    lines.extend(attempts_table(ticks) or ["  none yet"])
+    lines.append(f"attempts as of tick {tick} (S and δ from the camera; truth: the segmentation's relation, "
+                 f"ground truth):")
+    lines.extend(attempts_table([{"events": timeline.events_until(tick)}]) or ["  none yet"])
     if outcome is None:
         lines.append("\noutcome: none (the run was cut off)")
+    elif tick < last:
+        lines.append(f"\noutcome (after tick {last}, not yet at tick {tick}): {outcome['status']}")
     else:
         lines.append(f"\noutcome: {outcome['status']} ({outcome['reason']}) after {outcome['ticks']} ticks; "
                      f"ground truth: {outcome['ground_truth']}")

@@ -1,0 +1,170 @@
+"""JSON Schemas (draft 7) for task and operation-template files, so editors complete keys and
+values (yaml-language-server reads the ``# yaml-language-server: $schema=…`` line at the top of a
+file).
+
+Generated from the loader's own definitions — its key tables (executive.loader ``*_KEYS``), its
+choices and ranges, the node registry, the operation templates on disk and the scenes — so the
+schema cannot say what the loader would refuse. ``python -m executive.schema`` rewrites
+trees/schemas/; a test fails when the committed files are stale. The loader stays the judge: a
+schema cannot express everything it checks (Θ's size against δ's components, ε_min ≤ ε0).
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+from executive import loader
+from executive.loader import Keys
+from executive.registry import ALGORITHM_PARAMS, NODE_TYPES
+from executive.specs import OP_FORMAT, TASK_FORMAT
+from perception.hierarchy import Relation
+from sims.scenes import SCENES
+
+SCHEMA_DIRECTORY = Path(__file__).resolve().parent.parent / "trees" / "schemas"
+DRAFT = "http://json-schema.org/draft-07/schema#"
+
+
+def _object(keys: Keys, properties: dict[str, dict], description: str = "") -> dict:
+    """An object whose properties are exactly the loader's keys (a key without a schema here
+    raises, so a key added to the loader cannot be forgotten in the schema)."""
+    missing = [key for key in keys.required + keys.optional if key not in properties]
+    extra = [key for key in properties if key not in keys.required + keys.optional]
+    if missing or extra:
+        raise KeyError(f"schema and loader disagree: no schema for {missing}, not in the loader: {extra}")
+    schema = {"type": "object", "properties": {key: properties[key] for key in keys.required + keys.optional},
+              "additionalProperties": False}
+    if keys.required:
+        schema["required"] = list(keys.required)
+    if description:
+        schema["description"] = description
+    return schema
+
+
+def _enum(values, description: str) -> dict:
+    return {"enum": sorted(values), "description": description}
+
+
+def _range(low, high, integer: bool = False, description: str = "") -> dict:
+    return {"type": "integer" if integer else "number", "minimum": low, "maximum": high,
+            "description": description}
+
+
+def task_schema(templates=None) -> dict:
+    templates = templates if templates is not None else loader.load_op_templates()
+    regions = {region for scene in SCENES.values() for region in scene.regions}
+    skills = {skill for scene in SCENES.values() for skill in scene.skill_names}
+    roles = sorted({role for template in templates.values() for role in template.roles})
+    param_specs = {}
+    for template in sorted(templates.values(), key=lambda t: t.number):
+        for name, spec in template.params.items():
+            param_specs.setdefault(name, spec)
+    params = {}
+    for name, spec in param_specs.items():
+        number = {"type": "integer" if spec.integer else "number"}
+        if spec.minimum is not None:
+            number["minimum"] = spec.minimum
+        if spec.maximum is not None:
+            number["maximum"] = spec.maximum
+        params[name] = ({"oneOf": [number, {"type": "array", "items": number, "minItems": 1}]} if spec.vector
+                        else number) | {"description": spec.description}
+    delta = _object(loader.DELTA_KEYS, {
+        "plane_z_m": _range(*loader.PLANE_Z_RANGE_M, description="the plane δ is measured on, z [m, world]"),
+        "components": {"type": "array", "items": {"enum": list(loader.DELTA_COMPONENTS)}, "uniqueItems": True,
+                       "description": "which components of δ feed Θ's update, in order"},
+        "goal_offset_m": {"type": "array", "items": {"type": "number"}, "minItems": 2, "maxItems": 2,
+                          "description": "g: B's wanted offset from A [m] (x, y)"}},
+        "how δ is measured")
+    step = _object(loader.STEP_KEYS, {
+        "op": _enum(templates, "the operation template (executive ops lists them)"),
+        "id": {"type": "string", "description": "the step's id (default: the operation's name)"},
+        "bind": {"type": "object", "properties": {role: _enum(regions, f"the region bound to role {role}")
+                                                  for role in roles},
+                 "additionalProperties": False, "description": "the scene's regions bound to the roles"},
+        "skill": _enum(skills, "the skill that performs the operation"),
+        "recovery": _enum(skills, "the skill run before every retry"),
+        "params": {"type": "object", "properties": params, "additionalProperties": False,
+                   "description": "the policy's parameters (defaults and bounds in the template)"},
+        "delta": {"$ref": "#/definitions/delta"}},
+        "an operation instance")
+    group = {"type": "object", "required": ["group"], "additionalProperties": False, "properties": {
+        "group": _object(loader.GROUP_KEYS, {
+            "id": {"type": "string"},
+            "max_attempts": _range(*loader.GROUP_ATTEMPTS_RANGE, integer=True,
+                                   description="times the group may be redone from its first step"),
+            "steps": {"$ref": "#/definitions/steps"}}, "steps redone together when one fails")}}
+    include = {"type": "object", "required": ["include"], "additionalProperties": False,
+               "properties": {"include": {"type": "string", "description": "a task file, relative to this one"}}}
+    return {
+        "$schema": DRAFT, "$id": "contact-executive/task.schema.json", "title": "contact-executive task",
+        **_object(loader.TASK_KEYS, {
+            "format": {"const": TASK_FORMAT},
+            "task": {"type": "string", "description": "the task's name"},
+            "scene": _enum(SCENES, "the scene the task runs in"),
+            "success": _enum({t for scene in SCENES.values() for t in scene.truths},
+                             "the ground-truth predicate that judges the run (never read by the tree)"),
+            "perception": _enum(loader.PERCEPTION_MODES, "regions tracked from frames, or rendered alone"),
+            "max_ticks": _range(*loader.MAX_TICKS_RANGE, integer=True, description="ticks before the run stops"),
+            "steps": {"$ref": "#/definitions/steps"}}),
+        "definitions": {"steps": {"type": "array", "minItems": 1,
+                                  "items": {"oneOf": [{"$ref": "#/definitions/step"}, group, include]}},
+                        "step": step, "delta": delta},
+    }
+
+
+def op_schema() -> dict:
+    all_params = sorted({name for names in ALGORITHM_PARAMS.values() for name in names})
+    node = {"type": "object", "minProperties": 1, "maxProperties": 1, "properties": {}, "additionalProperties": False}
+    for name, node_type in NODE_TYPES.items():
+        if node_type.children == "many":
+            body = {"type": "array", "items": {"$ref": "#/definitions/node"}, "minItems": 1}
+        else:
+            ports = {port: {} for port in node_type.ports}
+            if node_type.children == "one":
+                ports["child"] = {"$ref": "#/definitions/node"}
+            body = {"type": ["object", "null"], "properties": ports, "additionalProperties": False}
+            if node_type.children == "one":
+                body["required"] = ["child"]
+        node["properties"][name] = body | {"description": node_type.summary}
+    param_spec = _object(loader.PARAM_SPEC_KEYS, {
+        "default": {"oneOf": [{"type": "number"}, {"type": "array", "items": {"type": "number"}}]},
+        "description": {"type": "string"}, "min": {"type": "number"}, "max": {"type": "number"},
+        "integer": {"type": "boolean"}, "vector": {"type": "boolean", "description": "Θ may be a list"}})
+    return {
+        "$schema": DRAFT, "$id": "contact-executive/op.schema.json", "title": "contact-executive operation template",
+        **_object(loader.OP_KEYS, {
+            "format": {"const": OP_FORMAT},
+            "op": _range(*loader.OP_NUMBERS, integer=True, description="the operation's number"),
+            "name": {"type": "string"}, "summary": {"type": "string"}, "change": {"type": "string"},
+            "roles": {"type": "array", "items": {"type": "string"}, "minItems": 1},
+            "check": _object(loader.CHECK_KEYS, {
+                "kind": _enum(loader.CHECK_KINDS, "what the camera checks"),
+                "pair": {"type": "array", "items": {"type": "string"}, "minItems": 2, "maxItems": 2},
+                "goal": _enum(loader.GOALS, "aligned: S = expect, |δ| < δ0; apart: independent, |δ| > δ0"),
+                "expect": _enum([r.value for r in Relation], "the relation wanted (hierarchy checks)")}),
+            "algorithm": _enum(ALGORITHM_PARAMS, "the policy loop"),
+            "parameters": {"type": "object", "additionalProperties": False,
+                           "properties": {name: {"$ref": "#/definitions/param"} for name in all_params}},
+            "tree": {"$ref": "#/definitions/node"}}),
+        "definitions": {"node": node, "param": param_spec},
+    }
+
+
+SCHEMAS = {"task.schema.json": task_schema, "op.schema.json": op_schema}
+
+
+def schema_texts() -> dict[str, str]:
+    return {name: json.dumps(build(), indent=2, ensure_ascii=False) + "\n" for name, build in SCHEMAS.items()}
+
+
+def main() -> int:
+    SCHEMA_DIRECTORY.mkdir(parents=True, exist_ok=True)
+    for name, text in schema_texts().items():
+        (SCHEMA_DIRECTORY / name).write_text(text, encoding="utf-8")
+        print(SCHEMA_DIRECTORY / name)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,22 @@
+"""Fixtures shared across the test packages."""
+
+from dataclasses import replace
+from pathlib import Path
+
+import py_trees
+import pytest
+
+from executive.loader import load_task
+from executive.runner import RunOptions, run_task
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="session")
+def lid_run(tmp_path_factory):
+    """One real run, with its log and check pictures: lid_on_pan, seed 2 (the pot 1 cm off its
+    nominal place, so the first aim misses and the second seats it), rendered regions."""
+    py_trees.blackboard.Blackboard.clear()
+    out = tmp_path_factory.mktemp("lid_run")
+    task = replace(load_task(ROOT / "trees" / "tasks" / "lid_on_pan.yaml"), perception="oracle")
+    return run_task(task, RunOptions(seed=2, out_dir=out))

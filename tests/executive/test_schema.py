@@ -1,0 +1,51 @@
+"""The JSON Schemas: generated from the loader's definitions, committed up to date, accepting
+every shipped file and refusing what the loader refuses; every shipped file points at its own."""
+
+import json
+from pathlib import Path
+
+import jsonschema
+import pytest
+import yaml
+
+from executive.loader import Keys
+from executive.schema import SCHEMA_DIRECTORY, _object, schema_texts
+
+ROOT = Path(__file__).resolve().parents[2]
+SHIPPED = {"task": sorted((ROOT / "trees" / "tasks").glob("*.yaml")), "op": sorted((ROOT / "trees" / "ops").glob("*.yaml"))}
+
+
+def validator(kind: str) -> jsonschema.Draft7Validator:
+    schema = json.loads((SCHEMA_DIRECTORY / f"{kind}.schema.json").read_text(encoding="utf-8"))
+    jsonschema.Draft7Validator.check_schema(schema)
+    return jsonschema.Draft7Validator(schema)
+
+
+def test_committed_schemas_are_what_the_loader_generates():
+    for name, text in schema_texts().items():
+        assert (SCHEMA_DIRECTORY / name).read_text(encoding="utf-8") == text, \
+            f"{name} is stale: run python -m executive.schema"
+
+
+@pytest.mark.parametrize("kind", SHIPPED)
+def test_every_shipped_file_names_its_schema_and_passes_it(kind):
+    check = validator(kind)
+    for path in SHIPPED[kind]:
+        first_line = path.read_text(encoding="utf-8").splitlines()[0]
+        assert first_line == f"# yaml-language-server: $schema=../schemas/{kind}.schema.json", path
+        assert list(check.iter_errors(yaml.safe_load(path.read_text(encoding="utf-8")))) == [], path
+
+
+def test_the_task_schema_refuses_a_mistyped_key_and_an_unknown_skill():
+    task = yaml.safe_load((ROOT / "trees" / "tasks" / "lid_on_pan.yaml").read_text(encoding="utf-8"))
+    check = validator("task")
+    task["steps"][0]["skil"] = task["steps"][0].pop("skill")
+    assert any("skil" in error.message for error in check.iter_errors(task))
+    task["steps"][0]["skill"] = task["steps"][0].pop("skil")
+    task["steps"][0]["skill"] = "juggle"
+    assert any("juggle" in error.message for error in check.iter_errors(task))
+
+
+def test_a_key_the_loader_has_but_the_schema_lacks_fails_generation():
+    with pytest.raises(KeyError, match="no schema for"):
+        _object(Keys(("a", "b")), {"a": {}})
