@@ -128,7 +128,7 @@ def main() -> None:
     task = load_task(TASK)
     ours_root = build_tree(task, RunContext(scene=StubScene(args.skill_ticks), eye=StubEye(task)))
     ours = py_trees.trees.BehaviourTree(ours_root)
-    visited = VisitedNodes(structure(ours_root)[1])
+    visited = VisitedNodes(structure(ours_root)[1], preorder(ours_root))
     ours.visitors.append(visited)
     bare = py_trees.trees.BehaviourTree(bare_copy(ours_root, args.skill_ticks))
     assert len(preorder(bare.root)) == len(preorder(ours_root))

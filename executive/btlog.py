@@ -99,24 +99,28 @@ def btlog_bytes(timeline: Timeline) -> bytes:
     xml = tree_xml(timeline.nodes, timeline.header["task"]).encode("utf-8")
     order = {node["id"]: index for index, node in enumerate(timeline.nodes)}
     time_by_tick = dict(zip(timeline.ticks, timeline.times_s))
-    by_tick: dict[int, list[tuple[str, str]]] = {}
+    by_tick: dict[int, list[tuple[int, str, str]]] = {}
     for node_id, history in timeline.changes.items():
-        previous = "INVALID"
+        previous, tick, nth = "INVALID", None, 0
         for change in history:
+            nth = nth + 1 if change.tick == tick else 0
+            tick = change.tick
             if change.status != previous:
-                by_tick.setdefault(change.tick, []).append((node_id, change.status))
+                by_tick.setdefault(change.tick, []).append((nth, node_id, change.status))
                 previous = change.status
 
-    def emitted_order(item: tuple[str, str]) -> tuple[int, int]:
-        node_id, status = item
+    def emitted_order(item: tuple[int, str, str]) -> tuple[int, int, int]:
+        """A node's later changes in a tick after every node's first (a check's FAILURE, then
+        its reset); among those, resets, then starts parent first, then ends children first."""
+        nth, node_id, status = item
         if status == "RUNNING":
-            return 1, order[node_id]
-        return (0 if status == "INVALID" else 2), -order[node_id]
+            return nth, 1, order[node_id]
+        return nth, (0 if status == "INVALID" else 2), -order[node_id]
 
     out = bytearray(MAGIC + bytes([VERSION]) + struct.pack("<i", len(xml)) + xml + struct.pack("<q", 0))
     for tick in sorted(by_tick):
         time_us = max(0, round(time_by_tick.get(tick, 0.0) * 1e6)) & ((1 << 48) - 1)
-        for node_id, status in sorted(by_tick[tick], key=emitted_order):
+        for _, node_id, status in sorted(by_tick[tick], key=emitted_order):
             out += _RECORD.pack(time_us.to_bytes(6, "little"), order[node_id] + 1, STATUS_CODES[status])
     return bytes(out)
 

@@ -107,14 +107,13 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
                              for s in task.steps],
                    "tree": nodes})
         tree = py_trees.trees.BehaviourTree(root)
-        visited = VisitedNodes(ids)
+        visited = VisitedNodes(ids, preorder(root))
         tree.visitors.append(visited)
         status, reason = "tick_limit", f"no outcome after {task.max_ticks} ticks"
         steps_by_id = {step.id: step for step in task.steps}
         for tick in range(1, task.max_ticks + 1):
             context.events.clear()
             tree.tick()
-            visited.cover()
             frames = []
             for event in context.events:
                 if event["event"] == "check":
@@ -181,31 +180,40 @@ def _eye(task: TaskSpec, entry, scene, frames_dir: Path | None, seed: int) -> Ey
 
 
 class VisitedNodes(py_trees.visitors.VisitorBase):
-    """Collects the nodes a tick visits, for that tick's log line: [id, status, message] each;
-    and, over the run, whether each node ran, succeeded and failed (``coverage``)."""
+    """Collects a tick's log line: each node the tick visited, with the status it returned and
+    its message; then each node whose status changed after its visit or without one (a policy
+    loop resetting its attempt, a group restarting its steps: INVALID), so the log holds a check's
+    FAILURE and the reset that followed it. Over the run, ``coverage``: whether each node ran,
+    succeeded and failed."""
 
-    def __init__(self, ids: dict) -> None:
+    def __init__(self, ids: dict, behaviours: list[py_trees.behaviour.Behaviour]) -> None:
         super().__init__(full=False)
-        self._ids = ids
-        self._visited: list = []
+        self._ids, self._behaviours = ids, behaviours
+        self._entries: list[list[str]] = []
+        self._logged = {node_id: Status.INVALID.value for node_id in ids.values()}
         self.coverage: dict[str, list[bool]] = {node_id: [False, False, False] for node_id in ids.values()}
 
-    def cover(self) -> None:
-        """Adds this tick's visits to ``coverage`` (call after each tick)."""
-        for behaviour in self._visited:
-            ran_succeeded_failed = self.coverage[self._ids[behaviour.id]]
-            ran_succeeded_failed[0] = True
-            ran_succeeded_failed[1] |= behaviour.status is Status.SUCCESS
-            ran_succeeded_failed[2] |= behaviour.status is Status.FAILURE
-
     def initialise(self) -> None:
-        self._visited = []
+        self._entries = []
 
     def run(self, behaviour: py_trees.behaviour.Behaviour) -> None:
-        self._visited.append(behaviour)
+        node_id = self._ids[behaviour.id]
+        self._entries.append([node_id, behaviour.status.value, behaviour.feedback_message])
+        ran_succeeded_failed = self.coverage[node_id]
+        ran_succeeded_failed[0] = True
+        ran_succeeded_failed[1] |= behaviour.status is Status.SUCCESS
+        ran_succeeded_failed[2] |= behaviour.status is Status.FAILURE
 
     def lines(self) -> list[list[str]]:
-        return [[self._ids[b.id], b.status.value, b.feedback_message] for b in self._visited]
+        """This tick's entries, visits first, then changes made after them (call after each tick)."""
+        for node_id, status, _ in self._entries:
+            self._logged[node_id] = status
+        for behaviour in self._behaviours:
+            node_id = self._ids[behaviour.id]
+            if behaviour.status.value != self._logged[node_id]:
+                self._entries.append([node_id, behaviour.status.value, behaviour.feedback_message])
+                self._logged[node_id] = behaviour.status.value
+        return self._entries
 
 
 def _blackboard(task: TaskSpec) -> dict:

@@ -77,6 +77,7 @@ def timeline_from_records(header: dict, ticks: list[dict], outcome: dict | None,
         for node_id, status, message in line["nodes"]:
             history = histories.setdefault(node_id, [])
             if not history or (history[-1].status, history[-1].message) != (status, message):
+                # a node may change twice in a tick: the status it returned, then a reset
                 history.append(Change(tick, status, message))
         events.extend((tick, event) for event in line.get("events", ()))
         board = line.get("blackboard", {})

@@ -110,3 +110,12 @@ def test_inspect_at_a_tick_lists_only_the_attempts_made_by_then(lid_run):
     assert rows(render(lid_run.log_path, tick=first_attempt_ends - 1)) == []
     assert len(rows(render(lid_run.log_path, tick=first_attempt_ends))) == 1
     assert len(rows(render(lid_run.log_path))) == len(lid_run.attempts)
+
+
+def test_log_keeps_a_missed_checks_failure_and_then_its_reset(lid_run):
+    lines = [json.loads(line) for line in lid_run.log_path.read_text().splitlines()]
+    check_id = next(n["id"] for n in lines[0]["tree"] if n["type"] == "HierarchyCheck")
+    retry = next(line for line in lines if line["type"] == "tick"
+                 and any(e["event"] == "attempt" and e["outcome"] == "retry" for e in line["events"]))
+    assert [status for node_id, status, _ in retry["nodes"] if node_id == check_id] == ["FAILURE", "INVALID"]
+    assert lid_run.coverage[check_id] == [True, True, True]  # ran, succeeded (2nd attempt), failed (1st)

@@ -108,3 +108,15 @@ def test_next_event_jumps_to_the_next_check(browser_page, lid_run):
     page.click("#nextevent")
     assert page.eval_on_selector("body", "b => Number(b.dataset.tick)") == first_event
     assert page.eval_on_selector("#tick", "s => Number(s.value)") == first_event
+
+
+def test_a_check_that_missed_shows_its_failure_at_the_tick_it_was_reset(browser_page, lid_run):
+    page, _, _ = browser_page
+    timeline = load_timeline(lid_run.log_path)
+    missed = next(tick for tick, e in timeline.events if e["event"] == "attempt" and e["outcome"] == "retry")
+    check_id = next(n["id"] for n in timeline.nodes if n["type"] == "HierarchyCheck")
+    move_slider(page, missed)
+    returned = page.eval_on_selector(f"g.node[data-id='{check_id}']", "g => g.dataset.returned")
+    assert returned == "FAILURE" and shown_statuses(page)[check_id] == "INVALID"
+    move_slider(page, missed + 1)
+    assert page.eval_on_selector(f"g.node[data-id='{check_id}']", "g => g.dataset.returned") == ""
