@@ -2,7 +2,8 @@
 (also ``python -m executive``).
 
 Exit codes: 0 the tree succeeded (or the files are valid), 1 the tree failed, 2 bad input —
-printed as ``PATH:LINE:COL: message``, never as a traceback.
+printed as ``PATH:LINE:COL: message``, never as a traceback; a run stopped by SIGINT or SIGTERM
+ends its log with an ``interrupted`` outcome and exits 130 or 143.
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ import argparse
 import importlib
 import json
 import os
+import signal
 import sys
 from contextlib import contextmanager
 from dataclasses import replace
@@ -169,9 +171,16 @@ def _report(args: argparse.Namespace) -> int:
     return EXIT_SUCCESS
 
 
+def _raise_stop(signum: int, _frame) -> None:
+    from executive.runner import StopSignal
+    raise StopSignal(signum)
+
+
 def _run(args: argparse.Namespace) -> int:
+    """Exit 0 success, 1 failure, 128 + the signal's number when interrupted (130 SIGINT, 143 SIGTERM)."""
     from executive.loader import load_task
     from executive.runner import RunOptions, run_task
+    signal.signal(signal.SIGTERM, _raise_stop)
     task = load_task(args.task)
     if args.perception:
         task = replace(task, perception=args.perception)
@@ -188,6 +197,8 @@ def _run(args: argparse.Namespace) -> int:
     if result.frames_dir is not None:
         print(f"  frames of every check: {result.frames_dir}/")
     print(f"  see it: executive inspect {result.log_path}")
+    if result.status == "interrupted":
+        return 128 + int(result.signum or signal.SIGINT)
     return EXIT_SUCCESS if result.status == "success" else EXIT_FAILURE
 
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import importlib.metadata
 import platform
+import signal
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -26,6 +27,15 @@ from executive.specs import TaskSpec
 from sims.scenes import SCENES
 
 FAULT_CHECK_EVERY_TICKS = 60
+
+
+class StopSignal(KeyboardInterrupt):
+    """A signal asking the run to stop (SIGTERM; SIGINT arrives as KeyboardInterrupt itself):
+    the run ends as ``interrupted``, its log closed with an outcome line naming the signal."""
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(signal.Signals(signum).name)
+        self.signum = signum
 
 
 @dataclass(frozen=True)
@@ -61,6 +71,7 @@ class RunResult:
     checks: list[dict] = field(default_factory=list)
     attempts: list[dict] = field(default_factory=list)
     reason: str = ""
+    signum: int | None = None  # the signal that interrupted the run
     tree: list[dict] = field(default_factory=list)
     coverage: dict[str, list[bool]] = field(default_factory=dict)
 
@@ -90,7 +101,8 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
     checks, attempts = [], []
     nodes: list[dict] = []
     visited: VisitedNodes | None = None
-    status, reason, tick = "interrupted", "", 0
+    status, reason, tick, signum = "interrupted", "", 0, None
+    completed = 0  # ticks whose tree tick is done and logged
     try:
         context = RunContext(scene=scene, eye=_eye(task, entry, scene, frames_dir, options.seed),
                              recovery=options.recovery)
@@ -137,6 +149,7 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
                 log.write({"type": "tick", "tick": tick, "time_s": scene.station.time_s,
                            "nodes": visited.lines(), "blackboard": _blackboard(task),
                            "events": context.events, "frames": frames})
+            completed = tick
             if root.status in (Status.SUCCESS, Status.FAILURE):
                 status = "success" if root.status is Status.SUCCESS else "failure"
                 reason = _last_message(root)
@@ -149,8 +162,10 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
                 reason = "; ".join(f"{f.object_name} {f.reason}" for f in faults)
                 root.stop(Status.INVALID)
                 break
-    except KeyboardInterrupt:
-        status, reason = "interrupted", "stopped by Ctrl-C"
+    except KeyboardInterrupt as stop:
+        signum = getattr(stop, "signum", signal.SIGINT)
+        status, reason = "interrupted", f"stopped by {signal.Signals(signum).name}"
+        tick = completed  # a tick the signal cut short before its log line does not count
     finally:
         truth = {} if scene.station.client_id < 0 else scene.ground_truth()
         time_s = scene.station.time_s
@@ -162,7 +177,7 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
         log.close()
     return RunResult(status=status, ticks=tick, time_s=time_s, ground_truth=truth,
                      success_ground_truth=success_truth, log_path=log.path, frames_dir=frames_dir,
-                     checks=checks, attempts=attempts, reason=reason, tree=nodes,
+                     checks=checks, attempts=attempts, reason=reason, signum=signum, tree=nodes,
                      coverage=visited.coverage if visited is not None else {})
 
 

@@ -61,7 +61,7 @@ def test_inspect_at_an_early_tick_shows_the_tree_running(lid_run):
     assert "[*]" in render(lid_run.log_path, tick=5)
 
 
-@pytest.mark.parametrize("sent", [signal.SIGINT, signal.SIGKILL])
+@pytest.mark.parametrize("sent", [signal.SIGINT, signal.SIGTERM, signal.SIGKILL])
 def test_killed_run_leaves_valid_json_lines(tmp_path, sent):
     log = tmp_path / "tree.jsonl"
     process = subprocess.Popen([sys.executable, "-m", "executive", "run", "trees/tasks/serve_egg.yaml",
@@ -79,9 +79,12 @@ def test_killed_run_leaves_valid_json_lines(tmp_path, sent):
     lines = log.read_text().splitlines()
     records = [json.loads(line) for line in lines]  # every line is complete JSON
     assert records[0]["type"] == "header" and len(records) > 150
-    if sent == signal.SIGINT:
-        assert process.returncode == 1
-        assert records[-1]["type"] == "outcome" and records[-1]["status"] == "interrupted"
+    if sent != signal.SIGKILL:  # stopped, not killed: 130 / 143, and an outcome line naming the signal
+        assert process.returncode == 128 + sent
+        outcome = records[-1]
+        assert outcome["type"] == "outcome" and outcome["status"] == "interrupted"
+        assert outcome["reason"] == f"stopped by {signal.Signals(sent).name}"
+        assert outcome["ticks"] == records[-2]["tick"]  # the ticks logged, not one more
     else:
         assert records[-1]["type"] == "tick"
         assert "run was cut off" in render(log)
