@@ -57,16 +57,14 @@ class TrialJob:
 
 def run_trial(job: TrialJob) -> dict:
     """One trial, never raising: its outcome, attempts and checks, or the crash's reason."""
-    task_path, seed, recovery, out_dir, perception = (job.task_path, job.seed, job.recovery, job.out_dir,
-                                                      job.perception)
-    keep_logs = job.keep_logs
+    seed = job.seed
     try:
         py_trees.blackboard.Blackboard.clear()
-        task = load_task(task_path)
-        if perception:
-            task = replace(task, perception=perception)
-        result = run_task(task, RunOptions(seed=seed, out_dir=Path(out_dir) / f"seed{seed}", recovery=recovery,
-                                           save_frames=keep_logs, log_ticks=keep_logs,
+        task = load_task(job.task_path)
+        if job.perception:
+            task = replace(task, perception=job.perception)
+        result = run_task(task, RunOptions(seed=seed, out_dir=Path(job.out_dir) / f"seed{seed}", recovery=job.recovery,
+                                           save_frames=job.keep_logs, log_ticks=job.keep_logs,
                                            scene_params=job.scene_params))
     except Exception as error:  # a crash is a failed trial with its reason, not a lost one
         return {"seed": seed, "status": "crash", "success": False, "tree_success": False,
@@ -84,7 +82,7 @@ def run_trial(job: TrialJob) -> dict:
             "tree_success": result.status == "success", "reason": result.reason,
             "attempts": dict(attempts), "attempt_log": attempt_log, "checks": checks, "time_s": result.time_s,
             "ground_truth": result.ground_truth, "coverage": result.coverage, "tree": result.tree,
-            "log": str(result.log_path) if keep_logs else None}
+            "log": str(result.log_path) if job.keep_logs else None}
 
 
 def summarise(records: list[dict], task_name: str, recovery: bool) -> dict:

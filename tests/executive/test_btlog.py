@@ -1,14 +1,13 @@
 """Groot2 interop: the FileLogger2 bytes checked against BT.CPP 4's layout by a reader written
 here from the layout alone, a golden file, and a real run whose root ends as its outcome."""
 
-import json
 import struct
 import subprocess
 import sys
 import xml.etree.ElementTree as ElementTree
 from pathlib import Path
 
-from executive.btlog import btlog_bytes, read_btlog, tree_xml
+from executive.btlog import btlog_bytes, read_btlog
 from executive.timeline import load_timeline, timeline_from_records
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -102,4 +101,4 @@ def test_a_task_file_cannot_export_as_btlog(tmp_path):
     result = subprocess.run([sys.executable, "-m", "executive", "export", "trees/tasks/serve_egg.yaml",
                              "--format", "btlog"], cwd=ROOT, capture_output=True, text=True, timeout=120)
     assert result.returncode == 2 and "Traceback" not in result.stderr
-    assert json.dumps(result.stderr).count("xml") >= 1
+    assert "--format xml" in result.stderr

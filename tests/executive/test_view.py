@@ -30,8 +30,7 @@ def page_file(lid_run, tmp_path_factory):
 
 def test_the_page_is_one_file_that_names_no_address(page_file):
     text = page_file.read_text(encoding="utf-8")
-    assert "http://" not in text.replace("http://www.w3.org/2000/svg", "").replace(
-        "http://json-schema.org", "")
+    assert "http://" not in text.replace("http://www.w3.org/2000/svg", "")
     assert "https://" not in text
     assert "default-src 'none'" in text  # and the browser is told to fetch nothing
 
