@@ -1,11 +1,14 @@
 """Many seeded trials of a task: success from the ground truth beside the tree's own verdict,
 attempts per success, and how often the camera's S agreed with the segmentation's.
 
-Trials run in worker processes, each with its own simulator. Each finished trial is appended
-to ``trials.jsonl`` in the output folder at once, so a killed bench loses no finished trial; a
-trial that crashes counts as a failure with its reason. At the end ``bench.json`` holds the
-summary and the tree (for ``executive report``); with ``keep_logs`` every trial also keeps its
-log and check pictures in ``seed<N>/``.
+Trials run in worker processes, each with its own simulator, local or on Ray
+(executive.backends); trial i always runs seed + i, so the records do not depend on where or
+how many at once. Each finished trial is appended to ``trials.jsonl`` in the output folder at
+once, so a killed bench loses no finished trial; a trial that crashes (or whose worker dies)
+counts as a failure with its reason. An interrupted bench (SIGINT, SIGTERM) stops its workers
+and summarises the trials that finished. At the end ``bench.json`` holds the summary and the
+tree (for ``executive report``); with ``keep_logs`` every trial also keeps its log and check
+pictures in ``seed<N>/``.
 
 The tree's verdict is scored against the ground truth: a *false success* is a trial the tree
 called a success that the world says is not (the worst outcome), a *false failure* the reverse.
@@ -14,18 +17,19 @@ called a success that the world says is not (the worst outcome), a *false failur
 from __future__ import annotations
 
 import json
+import signal
 import sys
 import traceback
 from collections import Counter
 from dataclasses import dataclass, replace
-from multiprocessing import get_context
 from pathlib import Path
 
 import numpy as np
 import py_trees
 from tqdm import tqdm
 
-from executive.loader import load_task
+from executive.backends import BACKENDS, crash_record, run_trials
+from executive.loader import find_task, load_task
 from executive.runner import RunOptions, run_task
 
 
@@ -38,6 +42,8 @@ class BenchOptions:
     out_dir: Path = Path("runs/bench")
     perception: str | None = None  # overrides the task's: oracle or tracked
     keep_logs: bool = False  # each trial's log and check pictures in out_dir/seed<N>/
+    backend: str = BACKENDS[0]  # executive.backends.BACKENDS
+    address: str | None = None  # a Ray cluster's address; None starts a local Ray
 
 
 @dataclass(frozen=True)
@@ -67,10 +73,9 @@ def run_trial(job: TrialJob) -> dict:
                                            save_frames=job.keep_logs, log_ticks=job.keep_logs,
                                            scene_params=job.scene_params))
     except Exception as error:  # a crash is a failed trial with its reason, not a lost one
-        return {"seed": seed, "status": "crash", "success": False, "tree_success": False,
-                "reason": f"{type(error).__name__}: {error}",
-                "where": traceback.format_exc(limit=-1).strip().splitlines()[-2:], "attempts": {}, "attempt_log": [],
-                "checks": [], "coverage": {}, "tree": []}
+        record = crash_record(seed, f"{type(error).__name__}: {error}")
+        record["where"] = traceback.format_exc(limit=-1).strip().splitlines()[-2:]
+        return record
     attempts = Counter(record["step"] for record in result.attempts)
     checks = [{"step": c["step"], "relation": c["relation"], "delta_m": c["delta_m"],
                "true_relation": c["ground_truth"].get("relation"), "true_delta_m": c["ground_truth"].get("delta_m"),
@@ -82,7 +87,7 @@ def run_trial(job: TrialJob) -> dict:
             "tree_success": result.status == "success", "reason": result.reason,
             "attempts": dict(attempts), "attempt_log": attempt_log, "checks": checks, "time_s": result.time_s,
             "ground_truth": result.ground_truth, "coverage": result.coverage, "tree": result.tree,
-            "log": str(result.log_path) if job.keep_logs else None}
+            "log": str(Path(result.log_path).relative_to(job.out_dir)) if job.keep_logs else None}
 
 
 def summarise(records: list[dict], task_name: str, recovery: bool) -> dict:
@@ -124,26 +129,34 @@ def _median_delta_error_mm(checks: list[dict]) -> float | None:
 
 
 def run_bench(task_path: Path, options: BenchOptions) -> dict:
+    """Run the trials and summarise them. The summary's ``interrupted`` is the signal's number
+    when SIGINT or SIGTERM (raised here as KeyboardInterrupt) stopped the bench early, else None;
+    ``finished`` counts the trials summarised."""
+    task_path = find_task(task_path)
     task = load_task(task_path)  # bad input fails here, before any worker starts
     perception = options.perception or task.perception
     out_dir = Path(options.out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    jobs = [TrialJob(str(task_path), options.seed + index, options.recovery, str(out_dir), options.perception,
-                     options.keep_logs) for index in range(options.trials)]
-    records = []
+    jobs = [TrialJob(str(task_path.resolve()), options.seed + index, options.recovery, str(out_dir.resolve()),
+                     options.perception, options.keep_logs) for index in range(options.trials)]
+    records: list[dict] = []
+    interrupted = None
     with (out_dir / "trials.jsonl").open("w", encoding="utf-8") as log, \
-            get_context("spawn").Pool(options.workers) as pool, \
             tqdm(total=options.trials, unit="trial", file=sys.stderr, dynamic_ncols=True,
                  desc=task.name) as progress:
-        for record in pool.imap_unordered(run_trial, jobs):
-            records.append(record)
-            log.write(json.dumps(record) + "\n")
-            log.flush()
-            progress.set_postfix(succeeded=sum(r["success"] for r in records), refresh=False)
-            progress.update()
+        try:
+            for record in run_trials(options.backend, run_trial, jobs, options.workers, options.address):
+                records.append(record)
+                log.write(json.dumps(record) + "\n")
+                log.flush()
+                progress.set_postfix(succeeded=sum(r["success"] for r in records), refresh=False)
+                progress.update()
+        except KeyboardInterrupt as stop:
+            interrupted = int(getattr(stop, "signum", None) or signal.SIGINT)
     records.sort(key=lambda r: r["seed"])
     summary = summarise(records, task.name, options.recovery)
-    summary["perception"] = perception
+    summary.update(perception=perception, backend=options.backend, requested=options.trials,
+                   finished=len(records), interrupted=interrupted)
     tree = next((r["tree"] for r in records if r.get("tree")), [])
     (out_dir / "bench.json").write_text(json.dumps({"summary": summary, "tree": tree}, indent=1), encoding="utf-8")
     return summary

@@ -1,9 +1,11 @@
 """The command line: ``executive run | validate | inspect | view | export | ops | bench | report``
 (also ``python -m executive``).
 
-Exit codes: 0 the tree succeeded (or the files are valid), 1 the tree failed, 2 bad input —
-printed as ``PATH:LINE:COL: message``, never as a traceback; a run stopped by SIGINT or SIGTERM
-ends its log with an ``interrupted`` outcome and exits 130 or 143.
+Exit codes: 0 the tree succeeded (or the files are valid), 1 the tree failed (bench: a trial
+crashed), 2 bad input — printed as ``PATH:LINE:COL: message``, never as a traceback; a run
+stopped by SIGINT or SIGTERM ends its log with an ``interrupted`` outcome and exits 130 or 143
+(a bench the same, after summarising its finished trials); 141 when the reader of the output
+closed the pipe.
 """
 
 from __future__ import annotations
@@ -18,9 +20,11 @@ from contextlib import contextmanager
 from dataclasses import replace
 from pathlib import Path
 
+from executive.backends import BACKENDS
 from executive.errors import TaskFileError
 
 EXIT_SUCCESS, EXIT_FAILURE, EXIT_BAD_INPUT = 0, 1, 2
+EXIT_BROKEN_PIPE = 128 + signal.SIGPIPE  # 141, as for a program the closed pipe's signal ended
 
 
 @contextmanager
@@ -83,6 +87,11 @@ def _parser() -> argparse.ArgumentParser:
     bench.add_argument("--keep-logs", action="store_true",
                        help="keep every trial's log and check pictures (for executive report's links)")
     bench.add_argument("--json", action="store_true", help="end with one JSON line of the summary")
+    bench.add_argument("--backend", choices=BACKENDS, default=BACKENDS[0],
+                       help="where trials run: local worker processes, or Ray (pip install "
+                            "'contact-executive[ray]')")
+    bench.add_argument("--address", default=None, metavar="HOST:PORT",
+                       help="with --backend ray: a running Ray cluster (default: start a local Ray)")
     report = commands.add_parser("report", help="one HTML page over a bench's folder")
     report.add_argument("bench_dir", type=Path, metavar="BENCH_DIR", help="the folder bench --out wrote")
     report.add_argument("-o", "--output", type=Path, default=None, metavar="PAGE.html",
@@ -92,18 +101,29 @@ def _parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
-    with _quiet_native_output():
-        importlib.import_module("executive.runner")  # imports PyBullet, which prints
-    from executive.log import LogError
-    try:
-        return _COMMANDS[args.command](args)
-    except (TaskFileError, LogError) as error:
-        print(error, file=sys.stderr)
+    if getattr(args, "gui", False) and sys.platform.startswith("linux") and not os.environ.get("DISPLAY"):
+        print(f"{args.task}:1:1: --gui opens a window and there is no display (DISPLAY is not set); "
+              f"run without --gui, or under xvfb-run", file=sys.stderr)
         return EXIT_BAD_INPUT
+    try:
+        with _quiet_native_output():
+            importlib.import_module("executive.runner")  # imports PyBullet, which prints
+        from executive.log import LogError
+        try:
+            return _COMMANDS[args.command](args)
+        except (TaskFileError, LogError) as error:
+            print(error, file=sys.stderr)
+            return EXIT_BAD_INPUT
+    except BrokenPipeError:
+        # the reader went away (``executive inspect LOG | head``): nothing left to say to it
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return EXIT_BROKEN_PIPE
     except OSError as error:  # e.g. an output folder that cannot be written
         where = error.filename or getattr(args, "out", None) or "."
         print(f"{where}:1:1: {error.strerror or error}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except KeyboardInterrupt as stop:  # outside a run or a bench's trials, which end their own way
+        return 128 + int(getattr(stop, "signum", None) or signal.SIGINT)
 
 
 def _ops(args: argparse.Namespace) -> int:
@@ -117,12 +137,21 @@ def _ops(args: argparse.Namespace) -> int:
 
 
 def _validate(args: argparse.Namespace) -> int:
+    """Every file given, every error in each (up to 20 a file); exit 2 if any file has one."""
     from executive.loader import load_op_templates, load_task
     templates = load_op_templates()
+    failed = 0
     for path in args.tasks:
-        task = load_task(path, templates)
+        try:
+            task = load_task(path, templates)
+        except TaskFileError as error:
+            print(error, file=sys.stderr)
+            failed += 1
+            continue
         print(f"{path}: ok ({task.name}: {len(task.steps)} steps in scene {task.scene})")
-    return EXIT_SUCCESS
+    if failed and len(args.tasks) > 1:
+        print(f"{failed} of {len(args.tasks)} files have errors", file=sys.stderr)
+    return EXIT_BAD_INPUT if failed else EXIT_SUCCESS
 
 
 def _inspect(args: argparse.Namespace) -> int:
@@ -203,21 +232,38 @@ def _run(args: argparse.Namespace) -> int:
 
 
 def _bench(args: argparse.Namespace) -> int:
+    """Exit 0 every trial ran (whatever its outcome), 1 a trial crashed, 2 bad input,
+    130 / 143 interrupted (the finished trials summarised)."""
+    from executive.backends import BackendError
     from executive.bench import BenchOptions, run_bench, table
     if args.trials < 1 or args.workers < 1:
         print(f"{args.task}:1:1: --trials and --workers must be at least 1", file=sys.stderr)
         return EXIT_BAD_INPUT
+    if args.address and args.backend != "ray":
+        print(f"{args.task}:1:1: --address is for --backend ray", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    signal.signal(signal.SIGTERM, _raise_stop)
     mode = "open-loop" if args.no_recovery else "recovery"
     out = args.out or Path("runs") / f"bench-{args.task.stem}-{mode}"
-    summary = run_bench(args.task, BenchOptions(trials=args.trials, seed=args.seed, workers=args.workers,
-                                                recovery=not args.no_recovery, out_dir=out,
-                                                perception=args.perception, keep_logs=args.keep_logs))
+    options = BenchOptions(trials=args.trials, seed=args.seed, workers=args.workers, recovery=not args.no_recovery,
+                           out_dir=out, perception=args.perception, keep_logs=args.keep_logs,
+                           backend=args.backend, address=args.address)
+    try:
+        summary = run_bench(args.task, options)
+    except BackendError as error:
+        print(f"bench: {error}", file=sys.stderr)
+        return EXIT_BAD_INPUT
     print(table(summary))
+    if summary["interrupted"]:
+        print(f"interrupted by {signal.Signals(summary['interrupted']).name}: "
+              f"{summary['finished']} of {summary['requested']} trials finished, summarised above")
     print(f"trials: {out / 'trials.jsonl'}")
     print(f"see it: executive report {out}")
     if args.json:
         print(json.dumps(summary))
-    return EXIT_SUCCESS
+    if summary["interrupted"]:
+        return 128 + summary["interrupted"]
+    return EXIT_FAILURE if summary["crashes"] else EXIT_SUCCESS
 
 
 _COMMANDS = {"ops": _ops, "validate": _validate, "inspect": _inspect, "view": _view, "export": _export,

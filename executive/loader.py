@@ -11,15 +11,15 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from executive.errors import TaskFileError, choices_hint
+from executive.errors import ErrorCollector, TaskFileError, choices_hint
 from executive.registry import ALGORITHM_PARAMS, NODE_TYPES
 from executive.specs import (OP_FORMAT, TASK_FORMAT, CheckSpec, DeltaSpec, GroupSpec, OpTemplate,
                              ParamSpec, Source, StepSpec, TaskSpec, TreeNodeSpec)
 from executive.yaml_source import Located, load_located
 from perception.hierarchy import Relation
 from sims.scenes import SCENES
+from trees import OPS_DIRECTORY, shipped_tasks
 
-OPS_DIRECTORY = Path(__file__).resolve().parent.parent / "trees" / "ops"
 PERCEPTION_MODES = ("tracked", "oracle")  # the first is the default
 CHECK_KINDS = ("hierarchy", "accompany")
 GOALS = ("aligned", "apart")
@@ -210,58 +210,96 @@ def load_op_templates(directory: Path = OPS_DIRECTORY) -> dict[str, OpTemplate]:
 
 # --- tasks ---------------------------------------------------------------------------------
 
+def find_task(argument: str | Path) -> Path:
+    """A task file named on the command line: a path to a file, or the name of a shipped task
+    (``serve_egg``, ``lid_on_pan.yaml``), found wherever the package is installed."""
+    path = Path(argument)
+    if path.exists():
+        return path
+    shipped = shipped_tasks()
+    name = path.name.removesuffix(".yaml").removesuffix(".yml")
+    if len(path.parts) == 1 and name in shipped:
+        return shipped[name]
+    raise TaskFileError(str(path), 1, 1, f"no such file, nor a shipped task{choices_hint(name, shipped)}")
+
+
 def load_task(path: str | Path, templates: dict[str, OpTemplate] | None = None) -> TaskSpec:
+    """The task in a file (or a shipped task by name, see find_task)."""
     templates = templates if templates is not None else load_op_templates()
-    return _load_task(Path(path), templates, stack=())
+    return _load_task(find_task(path), templates, stack=())
 
 
 def _load_task(path: Path, templates: dict[str, OpTemplate], stack: tuple[Path, ...]) -> TaskSpec:
+    """Reports every error it can in one pass (up to MAX_ERRORS_PER_FILE): each top-level value
+    and each step is checked on its own, so one mistake does not hide the next."""
     node = load_located(path)
     root = _mapping(node, "a task", TASK_KEYS)
-    _format(root, TASK_FORMAT)
-    scene_name = _choice(root["scene"], "scene", SCENES)
-    scene = SCENES[scene_name]
-    perception = _choice(root["perception"], "perception", PERCEPTION_MODES) if "perception" in root \
-        else PERCEPTION_MODES[0]
-    max_ticks = _number(root["max_ticks"], "max_ticks", *MAX_TICKS_RANGE, integer=True) \
-        if "max_ticks" in root else 60_000
+    errors = ErrorCollector()
+    errors.attempt(_format, root, TASK_FORMAT)
+    name = errors.attempt(_string, root["task"], "task")
+    scene_name = errors.attempt(_choice, root["scene"], "scene", SCENES)
+    perception = PERCEPTION_MODES[0]
+    if "perception" in root:
+        perception = errors.attempt(_choice, root["perception"], "perception", PERCEPTION_MODES)
+    max_ticks = 60_000
+    if "max_ticks" in root:
+        max_ticks = errors.attempt(_number, root["max_ticks"], "max_ticks", *MAX_TICKS_RANGE, True)
     includes: list[str] = []
-    items = _items(root["steps"], path, scene_name, scene, templates, stack, includes)
-    steps = _flatten(items)
+    items: list[StepSpec | GroupSpec] = []
+    success = None
+    if scene_name is not None:  # steps bind the scene's regions and skills
+        scene = SCENES[scene_name]
+        success = errors.attempt(_choice, root["success"], "success (ground truth)", scene.truths)
+        items = errors.attempt(_items, root["steps"], path, scene_name, scene, templates, stack, includes,
+                               errors) or []
     seen: dict[str, Source] = {}
     for item in _all_items(items):
         if item.id in seen:
-            raise TaskFileError(item.source.path, item.source.line, item.source.column,
-                                f"step id {item.id!r} is already used at {seen[item.id]}")
-        seen[item.id] = item.source
-    return TaskSpec(name=_string(root["task"], "task"), scene=scene_name, perception=perception,
-                    success_truth=_choice(root["success"], "success (ground truth)", scene.truths),
-                    max_ticks=int(max_ticks), steps=tuple(steps), source=_source(node),
+            errors.attempt(_raise, TaskFileError(item.source.path, item.source.line, item.source.column,
+                                                 f"step id {item.id!r} is already used at {seen[item.id]}"))
+        seen.setdefault(item.id, item.source)
+    errors.raise_any()
+    return TaskSpec(name=name, scene=scene_name, perception=perception, success_truth=success,
+                    max_ticks=int(max_ticks), steps=tuple(_flatten(items)), source=_source(node),
                     includes=tuple(includes), items=tuple(items))
 
 
+def _raise(error: TaskFileError) -> None:
+    raise error
+
+
 def _items(node: Located, path: Path, scene_name: str, scene, templates, stack: tuple[Path, ...],
-           includes: list[str]) -> list[StepSpec | GroupSpec]:
-    """A list of steps, groups and includes (spliced in)."""
+           includes: list[str], errors: ErrorCollector) -> list[StepSpec | GroupSpec]:
+    """A list of steps, groups and includes (spliced in); a step in error is reported and left out."""
     if not isinstance(node.value, list) or not node.value:
         raise node.error("steps must be a non-empty list")
     items: list[StepSpec | GroupSpec] = []
     for item in node.value:
         if isinstance(item.value, dict) and "include" in item.value:
-            included = _include(item, path, scene_name, templates, stack + (path.resolve(),))
-            items.extend(included.items)
-            includes.append(included.source.path)
+            included = errors.attempt(_include, item, path, scene_name, templates, stack + (path.resolve(),))
+            if included is not None:
+                items.extend(included.items)
+                includes.append(included.source.path)
         elif isinstance(item.value, dict) and "group" in item.value:
-            group = _mapping(_mapping(item, "a group item", ("group",))["group"], "a group", GROUP_KEYS)
-            attempts = _number(group["max_attempts"], "max_attempts", *GROUP_ATTEMPTS_RANGE, integer=True) \
-                if "max_attempts" in group else 1
-            items.append(GroupSpec(id=_string(group["id"], "id"), max_attempts=int(attempts),
-                                   items=tuple(_items(group["steps"], path, scene_name, scene, templates,
-                                                      stack, includes)),
-                                   source=_source(item)))
+            group = errors.attempt(_group, item, path, scene_name, scene, templates, stack, includes, errors)
+            if group is not None:
+                items.append(group)
         else:
-            items.append(_step(item, templates, scene))
+            step = errors.attempt(_step, item, templates, scene)
+            if step is not None:
+                items.append(step)
     return items
+
+
+def _group(item: Located, path: Path, scene_name: str, scene, templates, stack: tuple[Path, ...],
+           includes: list[str], errors: ErrorCollector) -> GroupSpec:
+    group = _mapping(_mapping(item, "a group item", ("group",))["group"], "a group", GROUP_KEYS)
+    attempts = _number(group["max_attempts"], "max_attempts", *GROUP_ATTEMPTS_RANGE, integer=True) \
+        if "max_attempts" in group else 1
+    return GroupSpec(id=_string(group["id"], "id"), max_attempts=int(attempts),
+                     items=tuple(_items(group["steps"], path, scene_name, scene, templates, stack, includes,
+                                        errors)),
+                     source=_source(item))
 
 
 def _all_items(items) -> list:

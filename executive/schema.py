@@ -21,8 +21,8 @@ from executive.registry import ALGORITHM_PARAMS, NODE_TYPES
 from executive.specs import OP_FORMAT, TASK_FORMAT
 from perception.hierarchy import Relation
 from sims.scenes import SCENES
+from trees import SCHEMAS_DIRECTORY
 
-SCHEMA_DIRECTORY = Path(__file__).resolve().parent.parent / "trees" / "schemas"
 DRAFT = "http://json-schema.org/draft-07/schema#"
 
 
@@ -159,10 +159,10 @@ def schema_texts() -> dict[str, str]:
 
 
 def main() -> int:
-    SCHEMA_DIRECTORY.mkdir(parents=True, exist_ok=True)
+    SCHEMAS_DIRECTORY.mkdir(parents=True, exist_ok=True)
     for name, text in schema_texts().items():
-        (SCHEMA_DIRECTORY / name).write_text(text, encoding="utf-8")
-        print(SCHEMA_DIRECTORY / name)
+        (SCHEMAS_DIRECTORY / name).write_text(text, encoding="utf-8")
+        print(SCHEMAS_DIRECTORY / name)
     return 0
 
 

@@ -1,9 +1,14 @@
 """executive bench: trials counted from the ground truth, kept as they finish, crashes kept."""
 
 import json
+import os
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
+
+import pytest
 
 from executive.bench import TrialJob, run_trial, summarise
 
@@ -56,10 +61,6 @@ def test_summary_reports_the_median_delta_error_against_rendered_regions():
 
 
 def test_killed_bench_keeps_every_trial_it_finished(tmp_path):
-    import os
-    import signal
-    import time
-
     process = subprocess.Popen([sys.executable, "-m", "executive", "bench", "trees/tasks/lid_on_pan.yaml",
                                 "--trials", "8", "--workers", "2", "--out", str(tmp_path)], cwd=ROOT,
                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
@@ -76,3 +77,84 @@ def test_killed_bench_keeps_every_trial_it_finished(tmp_path):
             os.killpg(process.pid, signal.SIGKILL)
     records = [json.loads(line) for line in trials.read_text().splitlines()]
     assert len(records) >= 2 and all("success" in r and "seed" in r for r in records)
+
+
+def _short_task(tmp_path: Path) -> Path:
+    text = (ROOT / "trees" / "tasks" / "lid_on_pan.yaml").read_text().replace("max_ticks: 12000", "max_ticks: 600")
+    path = tmp_path / "short.yaml"
+    path.write_text(text)
+    return path
+
+
+def _start_bench(tmp_path: Path, trials: int) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, "-m", "executive", "bench", str(_short_task(tmp_path)),
+                             "--trials", str(trials), "--workers", "1", "--json", "--out", str(tmp_path / "out")],
+                            cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True)
+
+
+def _finished_trials(tmp_path: Path) -> int:
+    trials = tmp_path / "out" / "trials.jsonl"
+    return trials.read_text().count("\n") if trials.exists() else 0
+
+
+def _wait_for(condition, seconds: float = 120.0) -> None:
+    for _ in range(int(seconds / 0.05)):  # bounded
+        if condition():
+            return
+        time.sleep(0.05)
+    raise AssertionError("timed out")
+
+
+def _workers(pid: int) -> list[int]:
+    """The bench's worker processes (not multiprocessing's resource tracker)."""
+    children = [int(child) for child in Path(f"/proc/{pid}/task/{pid}/children").read_text().split()]
+    return [child for child in children if b"spawn_main" in Path(f"/proc/{child}/cmdline").read_bytes()]
+
+
+def _running(pid: int) -> bool:
+    stat = Path(f"/proc/{pid}/stat")
+    return stat.exists() and stat.read_text().rsplit(")", 1)[1].split()[0] != "Z"  # a zombie has ended
+
+
+@pytest.mark.parametrize("sent, to_group, code", [(signal.SIGTERM, False, 143), (signal.SIGINT, True, 130)])
+def test_interrupted_bench_summarises_the_trials_it_finished(tmp_path, sent, to_group, code):
+    """SIGTERM to the bench (a scheduler), or SIGINT to its process group (Ctrl-C in a terminal)."""
+    process = _start_bench(tmp_path, trials=6)
+    try:
+        _wait_for(lambda: _finished_trials(tmp_path) >= 1)
+        workers = _workers(process.pid)
+        if to_group:
+            os.killpg(process.pid, sent)
+        else:
+            os.kill(process.pid, sent)
+        out, err = process.communicate(timeout=60)
+    finally:
+        if process.poll() is None:
+            os.killpg(process.pid, signal.SIGKILL)
+    assert process.returncode == code, err
+    assert "Traceback" not in err
+    summary = json.loads(out.strip().splitlines()[-1])
+    assert summary["interrupted"] == sent and summary["requested"] == 6
+    assert 1 <= summary["finished"] == summary["trials"] == _finished_trials(tmp_path) < 6
+    assert f"interrupted by {sent.name}: {summary['finished']} of 6 trials finished" in out
+    bench = json.loads((tmp_path / "out" / "bench.json").read_text())
+    assert bench["summary"]["finished"] == summary["finished"]
+    assert workers and not any(_running(worker) for worker in workers)  # no worker left running
+
+
+def test_bench_exits_1_when_a_worker_dies_and_still_runs_the_other_trials(tmp_path):
+    process = _start_bench(tmp_path, trials=2)
+    try:
+        _wait_for(lambda: bool(_workers(process.pid)))
+        os.kill(_workers(process.pid)[0], signal.SIGKILL)  # as the out-of-memory killer would
+        out, err = process.communicate(timeout=180)
+    finally:
+        if process.poll() is None:
+            os.killpg(process.pid, signal.SIGKILL)
+    assert process.returncode == 1, err
+    summary = json.loads(out.strip().splitlines()[-1])
+    assert summary["trials"] == 2 and summary["crashes"] == 1
+    records = [json.loads(line) for line in (tmp_path / "out" / "trials.jsonl").read_text().splitlines()]
+    assert sorted(r["status"] == "crash" for r in records) == [False, True]
+    assert "SIGKILL" in next(r["reason"] for r in records if r["status"] == "crash")

@@ -1,5 +1,6 @@
 """The command line: exit codes, PATH:LINE:COL errors without a traceback, ops, validate."""
 
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -66,3 +67,53 @@ def test_unwritable_output_folder_exits_2(tmp_path):
     blocker.write_text("not a folder")
     result = executive("run", "trees/tasks/lid_on_pan.yaml", "--out", str(blocker / "run"))
     assert result.returncode == 2 and "Traceback" not in result.stderr
+
+
+def test_validate_reports_every_error_of_every_file_it_is_given(tmp_path):
+    many = tmp_path / "many.yaml"
+    many.write_text("format: contact-executive/task/1\ntask: t\nscene: lid_on_pan\nsuccess: seated\n"
+                    "perception: trackd\nsteps:\n"
+                    "  - op: coverr\n    bind: {A: lid, B: pot, C: table}\n    skill: place_lid\n"
+                    "  - op: cover\n    bind: {A: lid, B: pot, C: table}\n    skill: place_lidd\n")
+    unreadable = tmp_path / "nul.yaml"
+    unreadable.write_bytes(b"format: contact-executive/task/1\ntask: a\x00b\n")
+    result = executive("validate", str(many), "lid_on_pan", str(unreadable))
+    assert result.returncode == 2
+    places = [line.split(": ", 1)[0] for line in result.stderr.strip().splitlines()]
+    assert places == [f"{many}:4:10", f"{many}:5:13", f"{many}:7:9", f"{many}:12:12", f"{unreadable}:2:8",
+                      "2 of 3 files have errors"]
+    assert "lid_on_pan: ok" in result.stdout and "Traceback" not in result.stderr
+
+
+def test_validate_stops_at_twenty_errors_a_file_and_says_so(tmp_path):
+    step = "  - op: coverr\n    bind: {A: lid, B: pot, C: table}\n    skill: place_lid\n"
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("format: contact-executive/task/1\ntask: t\nscene: lid_on_pan\nsuccess: lid_seated\n"
+                   "steps:\n" + step * 30)
+    lines = executive("validate", str(bad)).stderr.strip().splitlines()
+    assert len(lines) == 21 and lines[-1].endswith("stopped after 20 errors")
+
+
+def test_a_shipped_task_runs_by_name_from_any_folder(tmp_path):
+    result = executive("validate", "lid_on_pan", cwd=tmp_path)
+    assert result.returncode == 0 and "ok (lid_on_pan" in result.stdout
+    result = executive("validate", "lid_on_pn", cwd=tmp_path)
+    assert result.returncode == 2
+    assert "no such file, nor a shipped task (did you mean 'lid_on_pan'?); valid: file_into_folder" in result.stderr
+
+
+def test_gui_without_a_display_exits_2_before_anything_runs(tmp_path):
+    env = {key: value for key, value in os.environ.items() if key != "DISPLAY"}
+    result = subprocess.run([sys.executable, "-m", "executive", "run", "lid_on_pan", "--gui",
+                             "--out", str(tmp_path / "run")], cwd=ROOT, capture_output=True, text=True,
+                            timeout=60, env=env)
+    assert result.returncode == 2 and "no display" in result.stderr and "Traceback" not in result.stderr
+    assert not (tmp_path / "run").exists()
+
+
+def test_a_closed_pipe_ends_quietly_with_141(tmp_path):
+    reader = subprocess.Popen([sys.executable, "-m", "executive", "ops"], cwd=ROOT, stdout=subprocess.PIPE,
+                              stderr=subprocess.PIPE)
+    reader.stdout.close()  # the reader goes away before anything is printed, as `| head -0` would
+    _, err = reader.communicate(timeout=60)
+    assert reader.returncode == 141 and err == b""

@@ -9,21 +9,22 @@ import pytest
 import yaml
 
 from executive.loader import Keys
-from executive.schema import SCHEMA_DIRECTORY, _object, schema_texts
+from executive.schema import _object, schema_texts
+from trees import SCHEMAS_DIRECTORY
 
 ROOT = Path(__file__).resolve().parents[2]
 SHIPPED = {"task": sorted((ROOT / "trees" / "tasks").glob("*.yaml")), "op": sorted((ROOT / "trees" / "ops").glob("*.yaml"))}
 
 
 def validator(kind: str) -> jsonschema.Draft7Validator:
-    schema = json.loads((SCHEMA_DIRECTORY / f"{kind}.schema.json").read_text(encoding="utf-8"))
+    schema = json.loads((SCHEMAS_DIRECTORY / f"{kind}.schema.json").read_text(encoding="utf-8"))
     jsonschema.Draft7Validator.check_schema(schema)
     return jsonschema.Draft7Validator(schema)
 
 
 def test_committed_schemas_are_what_the_loader_generates():
     for name, text in schema_texts().items():
-        assert (SCHEMA_DIRECTORY / name).read_text(encoding="utf-8") == text, \
+        assert (SCHEMAS_DIRECTORY / name).read_text(encoding="utf-8") == text, \
             f"{name} is stale: run python -m executive.schema"
 
 
