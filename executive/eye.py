@@ -57,6 +57,7 @@ class Eye:
         self.frames_taken = 0
         self.pinhole = station.spec.camera.pinhole()
         self._hidden: dict[str, np.ndarray] = {}
+        self._estimates: dict[tuple[str, str], HierarchyResult] = {}  # this frame's, by pair
 
     def view(self, region: str) -> ObjectView:
         if self.tracking is not None:
@@ -72,19 +73,23 @@ class Eye:
         """A frame; tracked regions follow into it, and what each pair hides of the other
         (from the hierarchy at this frame) is kept for the next frame's non-shielded scoring."""
         frame = self.frame()
+        self._estimates = {}
         if self.tracking is not None:
             self.tracking.step(frame.rgb, self._hidden)
             self._hidden = self._occlusions(frame.rgb)
         return frame
 
     def _occlusions(self, image: np.ndarray) -> dict[str, np.ndarray]:
+        """What each region's pair partners cover of it, from this frame's hierarchy; the
+        estimates are kept for a check of the same pair on the same frame."""
         hidden: dict[str, np.ndarray] = {}
         for region_a, region_b in self.pairs:
             view_a, view_b = self.view(region_a), self.view(region_b)
             if not view_a.mask.any() or not view_b.mask.any():
                 continue
-            covered = estimate_hierarchy(image, view_a, view_b, self.params).hidden_masks(image.shape[:2])
-            for region, mask in zip((region_a, region_b), covered):
+            result = estimate_hierarchy(image, view_a, view_b, self.params)
+            self._estimates[(region_a, region_b)] = result
+            for region, mask in zip((region_a, region_b), result.hidden_masks(image.shape[:2])):
                 hidden[region] = hidden[region] | mask if region in hidden else mask
         return hidden
 
@@ -96,7 +101,8 @@ class Eye:
             hidden = region_a if not view_a.mask.any() else region_b
             return Observation(Relation.INDEPENDENT, None, np.zeros(len(delta.components)), None,
                                self._save(frame, None, None, None, f"{label}: {hidden} not in view"))
-        result = estimate_hierarchy(frame.rgb, view_a, view_b, self.params)
+        result = self._estimates.get((region_a, region_b)) or estimate_hierarchy(frame.rgb, view_a, view_b,
+                                                                                 self.params)
         delta_m, delta_norm = self._delta(view_a, view_b, delta)
         # OpenCV's fonts have no Greek: |d| is |δ|.
         title = f"{label}  |d| {'-' if delta_norm is None else f'{delta_norm * 1e3:.0f} mm'}"

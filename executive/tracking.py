@@ -60,7 +60,7 @@ class DeformableRegion:
         unless a search within ``search_radius_px`` of those finds a clearly better match (the
         egg slid off the blade). Matching where the colours lie, not only which, keeps the egg's
         region off the white hand: the hand has no yolk."""
-        expected = colour_labels(self.view.appearance, self.colours, self._tolerance)
+        expected = self._expected_labels()
 
         def best(radius_px: int) -> tuple[np.ndarray, float]:
             found = [best_label_match_shift(image, self.view.mask, expected, self.colours, self._tolerance,
@@ -80,6 +80,16 @@ class DeformableRegion:
         moved = (np.argwhere(region).mean(0) - self._centroid0)[::-1]
         self.view = ObjectView(mask=region, appearance=_translated(self.template.appearance, moved))
         return self.view
+
+    def _expected_labels(self) -> np.ndarray:
+        """colour_labels of the region's expected appearance, within the region's bounding box
+        (the only part the match reads; −1 elsewhere)."""
+        labels = np.full(self.view.mask.shape, -1, np.int64)
+        rows, cols = np.nonzero(self.view.mask)
+        if len(rows):
+            box = slice(rows.min(), rows.max() + 1), slice(cols.min(), cols.max() + 1)
+            labels[box] = colour_labels(self.view.appearance[box], self.colours, self._tolerance)
+        return labels
 
     def _shifted(self, shift_px: np.ndarray) -> np.ndarray:
         return _translated(self.view.mask.astype(np.uint8), shift_px) > 0

@@ -130,3 +130,18 @@ def test_template_with_the_wrong_algorithm_for_its_op(tmp_path):
     path.write_text(text)
     with pytest.raises(TaskFileError, match="Op.7 uses alg2"):
         load_op_template(path)
+
+
+def test_a_step_can_merge_another_steps_params_and_override_some(tmp_path):
+    task = tmp_path / "twice.yaml"
+    task.write_text("format: contact-executive/task/1\ntask: twice\nscene: lid_on_pan\nsuccess: lid_seated\n"
+                    "steps:\n"
+                    "  - op: cover\n    id: first\n    bind: {A: lid, B: pot, C: table}\n    skill: place_lid\n"
+                    "    delta: {plane_z_m: 0.08, components: [x, y]}\n"
+                    "    params: &aim {theta0: [0.0, 0.0], eta: 1.0, delta0_m: 0.005, max_attempts: 5}\n"
+                    "  - op: cover\n    id: second\n    bind: {A: lid, B: pot, C: table}\n    skill: place_lid\n"
+                    "    delta: {plane_z_m: 0.08, components: [x, y]}\n"
+                    "    params: {<<: *aim, eta: 0.5}\n")
+    first, second = load_task(task).steps
+    assert first.params["eta"] == 1.0 and second.params["eta"] == 0.5
+    assert second.params["max_attempts"] == 5 and second.params["theta0"] == first.params["theta0"]

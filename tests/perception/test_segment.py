@@ -100,3 +100,14 @@ def test_search_finds_the_moved_egg_not_the_white_hand_where_it_was():
     shift, _ = best_label_match_shift(moved, mask, expected, colours, 120.0, radius_px=4,
                                       centre_shift_px=np.array([-20.0, 0.0]))
     assert np.all(np.abs(shift - [-20, 0]) <= 4)
+
+
+def test_colour_labels_are_the_nearest_colour_within_tolerance_first_of_ties():
+    rng = np.random.default_rng(7)
+    image = rng.integers(0, 60, (40, 50, 3), dtype=np.uint8)
+    colours = np.array([[10, 10, 10], [30.5, 20, 5], [10, 10, 10], [55, 55, 55]], np.float32)  # 0 and 2 tie
+    distance = np.abs(image.astype(np.float32)[..., None, :] - colours).sum(-1)  # the definition, broadcast
+    for tolerance in (0.0, 25.0, 60.0):
+        wanted = np.where(distance.min(-1) <= tolerance, distance.argmin(-1), -1)
+        assert (colour_labels(image, colours, tolerance) == wanted).all()
+    assert not (colour_labels(image, colours, 1e9) == 2).any()  # a tie goes to the first
