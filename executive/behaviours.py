@@ -7,7 +7,7 @@ world between ticks. Check leaves ask perception (executive.eye) — never the s
 
 Every leaf of a step reads and writes that step's blackboard namespace ``/<step id>``:
 theta, epsilon, attempt, attempts (written by the policy loop), relation, delta_m, delta_norm_m,
-look_before (written by checks and looks).
+delta_bound_m, cannot_tell, look_before (written by checks and looks).
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ import py_trees
 from py_trees.common import Access, Status
 
 from executive.context import RunContext
-from executive.policy import goal_met
+from executive.policy import accompanied, goal_met
 from executive.specs import StepSpec
 from skills.skill import SkillStatus
 
@@ -115,19 +115,33 @@ class Look(py_trees.behaviour.Behaviour):
         region_a, region_b = (self.step.bindings[role] for role in self.step.template.check.pair)
         self.blackboard.look_before = self.context.eye.centroids_on_plane(
             region_a, region_b, self.step.delta.plane_z_m)
+        self.context.events.append({"event": "look", "step": self.step.id, "pair": [region_a, region_b]})
         self.feedback_message = f"{region_a} and {region_b} located"
         return Status.SUCCESS
 
 
 class HierarchyCheck(py_trees.behaviour.Behaviour):
     """SUCCESS when the camera shows the operation's goal: the expected relation of the pair
-    with |δ| < δ0 (aligned), or independent with |δ| > δ0 (apart). Writes S and δ either way."""
+    with |δ| + its bound < δ0 (aligned), or independent with |δ| − its bound > δ0 (apart).
+    Writes S, δ and its bound either way.
+
+    When the camera cannot tell (a region out of view or lost, votes that do not decide), it
+    looks again on fresh frames LOOK_AGAIN_S apart, RUNNING in between, at most LOOKS times in
+    all; then it FAILS with ``cannot_tell`` written (S and δ left empty), which the policy loop
+    counts as a miss that teaches Θ nothing.
+    """
+
+    LOOKS = 3
+    LOOK_AGAIN_S = 0.2
 
     def __init__(self, name: str, step: StepSpec, context: RunContext) -> None:
         super().__init__(name)
         self.step, self.context = step, context
         self.blackboard = step_blackboard(self, step, reads=("attempt",),
-                                          writes=("relation", "delta_m", "delta_norm_m"))
+                                          writes=("relation", "delta_m", "delta_norm_m", "delta_bound_m",
+                                                  "cannot_tell"))
+        self._looks = 0
+        self._next_look_s = 0.0
 
     @property
     def ports(self) -> dict[str, str]:
@@ -135,30 +149,55 @@ class HierarchyCheck(py_trees.behaviour.Behaviour):
         return {**_pair_ports(self.step), "expect": check.expect.value if check.expect else "",
                 "goal": check.goal, "delta0_m": str(self.step.params["delta0_m"])}
 
+    def initialise(self) -> None:
+        self._looks = 0
+        self._next_look_s = self.context.now_s()
+
     def update(self) -> Status:
+        if self.context.now_s() < self._next_look_s:
+            return Status.RUNNING
         check = self.step.template.check
         region_a, region_b = (self.step.bindings[role] for role in check.pair)
-        label = f"{self.step.id} #{self.blackboard.attempt}: {region_a} vs {region_b}"
+        self._looks += 1
+        look = f" look {self._looks}" if self._looks > 1 else ""
+        label = f"{self.step.id} #{self.blackboard.attempt}{look}: {region_a} vs {region_b}"
         observation = self.context.eye.check_pair(region_a, region_b, self.step.delta, label)
-        self.blackboard.relation = observation.relation
-        self.blackboard.delta_m = observation.delta_m
-        self.blackboard.delta_norm_m = observation.delta_norm_m
         met = goal_met(check.goal, observation.relation, check.expect, observation.delta_norm_m,
-                       self.step.params["delta0_m"])
-        evidence = None if observation.result is None else {
-            "overlap_px": observation.result.overlap_px, "votes_a_px": observation.result.votes_a_px,
-            "votes_b_px": observation.result.votes_b_px, "ignored_px": observation.result.ignored_px,
-            "conclusive": observation.result.conclusive}
-        self.context.events.append({
-            "event": "check", "step": self.step.id, "attempt": self.blackboard.attempt,
-            "pair": [region_a, region_b], "relation": observation.relation.value,
-            "expected": None if check.expect is None else check.expect.value, "goal": check.goal,
-            "delta_m": observation.delta_m.tolist(), "goal_met": met, "evidence": evidence,
-            "frame": observation.frame_path, "regions": self.context.eye.mode})
+                       self.step.params["delta0_m"], observation.delta_bound_m)
+        looking_again = observation.cannot_tell is not None and self._looks < self.LOOKS
+        self._record(observation, region_a, region_b, met, looking_again)
+        if looking_again:
+            self._next_look_s = self.context.now_s() + self.LOOK_AGAIN_S
+            self.feedback_message = f"cannot tell ({observation.cannot_tell}): looking again"
+            return Status.RUNNING
+        bb = self.blackboard
+        bb.cannot_tell = observation.cannot_tell
+        bb.relation = observation.relation
+        bb.delta_m = None if observation.cannot_tell else observation.delta_m
+        bb.delta_norm_m, bb.delta_bound_m = observation.delta_norm_m, observation.delta_bound_m
         want = check.expect.value if check.expect else check.goal
-        delta_text = "" if observation.delta_norm_m is None else f", |δ| = {observation.delta_norm_m * 1e3:.0f} mm"
-        self.feedback_message = f"S = {observation.relation.value}{delta_text} (want {want})"
+        if observation.cannot_tell:
+            self.feedback_message = f"cannot tell after {self._looks} looks: {observation.cannot_tell} (want {want})"
+        else:
+            delta_text = "" if observation.delta_norm_m is None else \
+                f", |δ| = {observation.delta_norm_m * 1e3:.0f} ± {observation.delta_bound_m * 1e3:.0f} mm"
+            self.feedback_message = f"S = {observation.relation.value}{delta_text} (want {want})"
         return Status.SUCCESS if met else Status.FAILURE
+
+    def _record(self, observation, region_a: str, region_b: str, met: bool, looking_again: bool) -> None:
+        check, result = self.step.template.check, observation.result
+        evidence = None if result is None else {
+            "overlap_px": result.overlap_px, "votes_a_px": result.votes_a_px, "votes_b_px": result.votes_b_px,
+            "ignored_px": result.ignored_px, "conclusive": result.conclusive}
+        self.context.events.append({
+            "event": "check", "step": self.step.id, "attempt": self.blackboard.attempt, "look": self._looks,
+            "pair": [region_a, region_b],
+            "relation": "cannot_tell" if observation.relation is None else observation.relation.value,
+            "cannot_tell": observation.cannot_tell, "looking_again": looking_again,
+            "expected": None if check.expect is None else check.expect.value, "goal": check.goal,
+            "delta_m": observation.delta_m.tolist(), "delta_bound_m": observation.delta_bound_m,
+            "goal_met": met, "evidence": evidence, "frame": observation.frame_path,
+            "regions": self.context.eye.mode})
 
 
 class AccompanyCheck(py_trees.behaviour.Behaviour):
@@ -174,7 +213,7 @@ class AccompanyCheck(py_trees.behaviour.Behaviour):
         super().__init__(name)
         self.step, self.context = step, context
         self.blackboard = step_blackboard(self, step, reads=("attempt", "look_before"),
-                                          writes=("relation", "delta_m", "delta_norm_m"))
+                                          writes=("relation", "delta_m", "delta_norm_m", "cannot_tell"))
 
     @property
     def ports(self) -> dict[str, str]:
@@ -182,20 +221,22 @@ class AccompanyCheck(py_trees.behaviour.Behaviour):
 
     def update(self) -> Status:
         region_a, region_b = (self.step.bindings[role] for role in self.step.template.check.pair)
-        before = self.blackboard.look_before
         after = self.context.eye.centroids_on_plane(region_a, region_b, self.step.delta.plane_z_m)
-        moved_a, moved_b = after[0] - before[0], after[1] - before[1]
-        lag = moved_b - moved_a
-        lag_m = float(np.linalg.norm(lag[:2])) if np.all(np.isfinite(lag)) else float("inf")
-        moved_m = float(np.linalg.norm(moved_a[:2])) if np.all(np.isfinite(moved_a)) else 0.0
-        met = moved_m >= self.min_motion_m and lag_m < self.step.params["delta0_m"]
+        went_with, moved_m, lag_m, lag = accompanied(self.blackboard.look_before, after,
+                                                     self.step.params["delta0_m"], self.min_motion_m)
+        unseen = [region for region, point in zip((region_a, region_b), after) if not np.all(np.isfinite(point))]
+        cannot_tell = f"{' and '.join(unseen)} not in view" if unseen else None
+        met = cannot_tell is None and went_with
+        self.blackboard.cannot_tell = cannot_tell
         self.blackboard.relation = None
         self.blackboard.delta_m = np.zeros(0)
         self.blackboard.delta_norm_m = lag_m
         self.context.events.append({
             "event": "check", "step": self.step.id, "attempt": self.blackboard.attempt,
-            "pair": [region_a, region_b], "relation": "accompanied" if met else "left_behind",
-            "expected": "accompanied", "goal": "accompany", "delta_m": lag[:2].tolist(),
+            "pair": [region_a, region_b],
+            "relation": "cannot_tell" if cannot_tell else "accompanied" if met else "left_behind",
+            "cannot_tell": cannot_tell, "expected": "accompanied", "goal": "accompany",
+            "delta_m": np.nan_to_num(lag[:2], nan=0.0, posinf=0.0, neginf=0.0).tolist(),
             "goal_met": met, "moved_a_m": moved_m, "frame": None, "regions": self.context.eye.mode})
         self.feedback_message = (f"{region_a} moved {moved_m * 1e3:.0f} mm, {region_b} lagged "
                                  f"{lag_m * 1e3:.0f} mm" + (" (moved with it)" if met else ""))

@@ -77,9 +77,9 @@ def run_trial(job: TrialJob) -> dict:
         record["where"] = traceback.format_exc(limit=-1).strip().splitlines()[-2:]
         return record
     attempts = Counter(record["step"] for record in result.attempts)
-    checks = [{"step": c["step"], "relation": c["relation"], "delta_m": c["delta_m"],
-               "true_relation": c["ground_truth"].get("relation"), "true_delta_m": c["ground_truth"].get("delta_m"),
-               "conclusive": (c.get("evidence") or {}).get("conclusive", True)}
+    checks = [{"step": c["step"], "goal": c["goal"], "relation": c["relation"], "delta_m": c["delta_m"],
+               "delta_bound_m": c.get("delta_bound_m"), "cannot_tell": c.get("cannot_tell"),
+               "true_relation": c["ground_truth"].get("relation"), "true_delta_m": c["ground_truth"].get("delta_m")}
               for c in result.checks if "ground_truth" in c]
     attempt_log = [{"step": a["step"], "attempt": a["attempt"], "theta": a["theta"], "relation": a["relation"],
                     "outcome": a["outcome"]} for a in result.attempts]
@@ -93,14 +93,15 @@ def run_trial(job: TrialJob) -> dict:
 def summarise(records: list[dict], task_name: str, recovery: bool) -> dict:
     trials = len(records)
     successes = [r for r in records if r["success"]]
-    checks = [c for r in records for c in r["checks"] if c["true_relation"] is not None]
+    # Agreement is over the checks that named a relation; those that could not tell are counted apart.
+    checks = [c for r in records for c in r["checks"] if c["true_relation"] is not None and not c.get("cannot_tell")]
     by_truth: dict[str, list[bool]] = {}
     for check in checks:
         by_truth.setdefault(check["true_relation"], []).append(check["relation"] == check["true_relation"])
     failures = Counter(r["reason"] if r["status"] == "crash" else r["status"] for r in records if not r["success"])
     false_success = [r["seed"] for r in records if r["tree_success"] and not r["success"]]
     false_failure = [r["seed"] for r in records if r["status"] == "failure" and r["success"]]
-    cannot_tell = [r["seed"] for r in records if any(not c.get("conclusive", True) for c in r["checks"])]
+    cannot_tell = [r["seed"] for r in records if any(c.get("cannot_tell") for c in r["checks"])]
     return {
         "task": task_name, "recovery": recovery, "trials": trials, "successes": len(successes),
         "success_rate": round(len(successes) / trials, 4) if trials else 0.0,
@@ -114,7 +115,7 @@ def summarise(records: list[dict], task_name: str, recovery: bool) -> dict:
         "checks": len(checks), "failures": dict(failures),
         "false_success": len(false_success), "false_success_seeds": false_success,
         "false_failure": len(false_failure), "false_failure_seeds": false_failure,
-        "cannot_tell": sum(not c.get("conclusive", True) for r in records for c in r["checks"]),
+        "cannot_tell": sum(bool(c.get("cannot_tell")) for r in records for c in r["checks"]),
         "cannot_tell_seeds": cannot_tell,
         "crashes": sum(r["status"] == "crash" for r in records),
         "median_delta_error_mm": _median_delta_error_mm(checks),
@@ -124,7 +125,8 @@ def summarise(records: list[dict], task_name: str, recovery: bool) -> dict:
 def _median_delta_error_mm(checks: list[dict]) -> float | None:
     """|δ − δ from rendered regions| over the checks that measured δ, median [mm]."""
     errors = [float(np.linalg.norm(np.subtract(c["delta_m"], c["true_delta_m"])))
-              for c in checks if c.get("true_delta_m") is not None and len(c["delta_m"]) == len(c["true_delta_m"])]
+              for c in checks if c.get("goal") != "accompany" and c.get("true_delta_m") is not None
+              and len(c["delta_m"]) == len(c["true_delta_m"])]
     return round(1e3 * float(np.median(errors)), 2) if errors else None
 
 

@@ -10,7 +10,8 @@ and ε it had learnt, and the record). Each tick the child runs (recovery, skill
 * RUNNING: RUNNING.
 * SUCCESS: the check saw the goal; the attempt is recorded and the loop SUCCEEDS.
 * FAILURE: the attempt is recorded with the S and δ the check wrote (none if the skill itself
-  failed). Out of attempts or of time: the loop FAILS. Otherwise Θ (and ε) are updated —
+  failed), or why the camera could not tell. Out of attempts or of time: the loop FAILS.
+  Otherwise Θ (and ε) are updated — unless the camera could not tell, which teaches nothing —
   Alg. 1: Θ ← Θ − η·δ; Alg. 2: Θ ← Θ ± ε − η·δ by the state seen, ε ← max(ε_min, η_ε·ε) — the
   child is reset, and the loop stays RUNNING for the next attempt.
 """
@@ -38,7 +39,7 @@ class PolicyLoop(py_trees.decorators.Decorator):
         self.step, self.context, self.algorithm = step, context, algorithm
         self.blackboard = step_blackboard(
             self, step, writes=("theta", "epsilon", "attempt", "relation", "delta_m", "delta_norm_m",
-                                "attempts"))
+                                "delta_bound_m", "cannot_tell", "attempts"))
         self._started_s = 0.0
         self._learnt: tuple[np.ndarray, float] | None = None
 
@@ -70,14 +71,16 @@ class PolicyLoop(py_trees.decorators.Decorator):
         bb = self.blackboard
         record = {"event": "attempt", "step": self.step.id, "attempt": bb.attempt,
                   "theta": bb.theta.tolist(), "epsilon": bb.epsilon,
-                  "relation": None if bb.relation is None else bb.relation.value,
+                  "relation": "cannot_tell" if bb.cannot_tell else None if bb.relation is None else bb.relation.value,
                   "delta_m": None if bb.delta_m is None else np.asarray(bb.delta_m).tolist(),
+                  "delta_bound_m": bb.delta_bound_m, "cannot_tell": bb.cannot_tell,
                   "time_s": self.context.now_s()}
         if status is Status.SUCCESS:
             self._learnt = (bb.theta, bb.epsilon)
             return self._end(record, "goal reached", Status.SUCCESS)
         # A miss updates Θ even when the loop gives up: a group that restarts it goes on from there.
-        theta, epsilon = self._update(bb.theta, bb.epsilon)
+        # One the camera could not tell teaches nothing: Θ and ε stay for the next attempt.
+        theta, epsilon = (bb.theta, bb.epsilon) if bb.cannot_tell else self._update(bb.theta, bb.epsilon)
         self._learnt = (theta, epsilon)
         record.update(theta_next=theta.tolist(), epsilon_next=epsilon)
         if bb.attempt >= self.max_attempts:
@@ -119,6 +122,8 @@ class PolicyLoop(py_trees.decorators.Decorator):
         self.blackboard.relation = None
         self.blackboard.delta_m = None
         self.blackboard.delta_norm_m = None
+        self.blackboard.delta_bound_m = None
+        self.blackboard.cannot_tell = None
 
 
 class GroupRetry(py_trees.decorators.Decorator):

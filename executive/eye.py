@@ -29,16 +29,38 @@ PERCEPTION_PERIOD_S = 0.2  # tracked regions are updated from a frame this often
 CHECK_HIERARCHY = HierarchyParams(boundary_margin_px=1)
 
 
+# A tracked region in sight whose best pose explains less than this of the frame is lost, not
+# followed (the lid left on the pot while the hand thought to hold it moved away; the pot
+# lifted with a lid stuck on it) — unless the other region of the pair covers most of it
+# (the pot under its lid explains little, and is where it was).
+LOST_LIKELIHOOD = 0.05
+SEEN_SHARE = 0.5
+HIDDEN_SHARE = 0.5
+# How far a region's centre may be off, in pixels, before any tracking doubt: a rendered mask
+# centre is good to a fraction of a pixel (its whole boundary averages), a graph cut's to about one.
+RENDERED_CENTRE_PX = 0.25
+CUT_CENTRE_PX = 1.0
+
+
 @dataclass(frozen=True)
 class Observation:
-    """One check's outcome. delta_m: the components the step uses [m]; delta_norm_m: their
-    norm (None when the step uses none); frame_path: the picture of the check, if saved."""
+    """One check's outcome.
 
-    relation: Relation
+    relation: the pair's relation, or None when the camera cannot tell (``cannot_tell`` says
+    why: a region out of view or lost, or votes that do not decide) — never a guess.
+    delta_m: the components the step uses [m]; delta_norm_m: their norm (None when the step
+    uses none, or cannot tell); delta_bound_m: how far |δ| may be off [m] — one standard
+    deviation of each region's centre on the δ plane (its tracking spread and its pixels'
+    size there), combined over the components used; frame_path: the picture, if saved.
+    """
+
+    relation: Relation | None
     result: HierarchyResult | None
     delta_m: np.ndarray
     delta_norm_m: float | None
     frame_path: str | None
+    delta_bound_m: float = 0.0
+    cannot_tell: str | None = None
 
 
 class Eye:
@@ -63,7 +85,7 @@ class Eye:
         if self.tracking is not None:
             return self.tracking.view(region)
         obj, links = self.regions[region]
-        return self.station.template(obj, links)
+        return self.station.oracle_template(obj, links)  # the labelled ablation: ground truth by declaration
 
     def frame(self) -> Frame:
         self.frames_taken += 1
@@ -94,20 +116,74 @@ class Eye:
         return hidden
 
     def check_pair(self, region_a: str, region_b: str, delta: DeltaSpec, label: str) -> Observation:
-        """Relation of A to B in a fresh frame, δ on the contact plane, and a saved picture."""
+        """Relation of A to B in a fresh frame, δ on the contact plane with its bound, and a
+        saved picture — or why the camera cannot tell."""
         frame = self.perceive()
         view_a, view_b = self.view(region_a), self.view(region_b)
-        if not view_a.mask.any() or not view_b.mask.any():
-            hidden = region_a if not view_a.mask.any() else region_b
-            return Observation(Relation.INDEPENDENT, None, np.zeros(len(delta.components)), None,
-                               self._save(frame, None, None, None, f"{label}: {hidden} not in view"))
+        unseen = self._unseen(region_a, view_a) or self._unseen(region_b, view_b)
+        if unseen:
+            return Observation(None, None, np.zeros(len(delta.components)), None,
+                               self._save(frame, None, None, None, f"{label}: cannot tell, {unseen}"),
+                               cannot_tell=unseen)
         result = self._estimates.get((region_a, region_b)) or estimate_hierarchy(frame.rgb, view_a, view_b,
                                                                                  self.params)
+        if not result.conclusive:
+            reason = (f"the votes do not decide ({result.votes_a_px} px for {region_a}, {result.votes_b_px} px "
+                      f"for {region_b} of {result.usable_px} usable)")
+            return Observation(None, result, np.zeros(len(delta.components)), None,
+                               self._save(frame, view_a, view_b, result, f"{label}: cannot tell"),
+                               cannot_tell=reason)
         delta_m, delta_norm = self._delta(view_a, view_b, delta)
-        # OpenCV's fonts have no Greek: |d| is |δ|.
-        title = f"{label}  |d| {'-' if delta_norm is None else f'{delta_norm * 1e3:.0f} mm'}"
+        bound = self._delta_bound_m(region_a, region_b, delta)
+        # OpenCV's fonts have no Greek: |d| is |δ|, +- its bound.
+        title = f"{label}  |d| " + ("-" if delta_norm is None else f"{delta_norm * 1e3:.0f} +- {bound * 1e3:.0f} mm")
         return Observation(result.relation, result, delta_m, delta_norm,
-                           self._save(frame, view_a, view_b, result, title))
+                           self._save(frame, view_a, view_b, result, title), delta_bound_m=bound)
+
+    def _unseen(self, region: str, view: ObjectView) -> str | None:
+        """Why the region cannot be judged in this frame, or None."""
+        if not view.mask.any():
+            return f"{region} is not in view"
+        estimate = self._track_estimate(region)
+        if estimate is None or estimate.seen_share < SEEN_SHARE or estimate.likelihood >= LOST_LIKELIHOOD:
+            return None
+        hidden = self._hidden.get(region)
+        covered = 0.0 if hidden is None else np.count_nonzero(hidden & view.mask) / np.count_nonzero(view.mask)
+        if covered >= HIDDEN_SHARE:
+            return None
+        return f"{region}'s region is lost (it explains {estimate.likelihood:.2f} of the frame)"
+
+    def _track_estimate(self, region: str):
+        """The particle filter's estimate of a tracked planar region, else None."""
+        return None if self.tracking is None else self.tracking.planar_estimate(region)
+
+    def _delta_bound_m(self, region_a: str, region_b: str, delta: DeltaSpec) -> float:
+        """√(Σ over the components used of σ_A² + σ_B²) [m]: each region's centre σ on the δ
+        plane, from its pixels' size there and, when tracked, its particles' spread."""
+        if not delta.components:
+            return 0.0
+        axes = [_AXES[axis] for axis in delta.components]
+        variance = 0.0
+        for region in (region_a, region_b):
+            sigma = self._centre_sigma_m(region, delta.plane_z_m)
+            variance += float(np.sum(sigma[axes] ** 2))
+        return float(np.sqrt(variance))
+
+    def _centre_sigma_m(self, region: str, plane_z_m: float) -> np.ndarray:
+        """σ of the region's centre along world x and y on the plane z = plane_z_m [m]."""
+        pixel_m = self._pixel_size_m(self.view(region).mask, plane_z_m)
+        estimate = self._track_estimate(region)
+        if estimate is None:
+            centre_px = RENDERED_CENTRE_PX if self.tracking is None else CUT_CENTRE_PX
+            return np.full(2, centre_px * pixel_m)
+        return np.sqrt(estimate.spread_world_m[:2] ** 2 + (RENDERED_CENTRE_PX * pixel_m) ** 2)
+
+    def _pixel_size_m(self, mask: np.ndarray, plane_z_m: float) -> float:
+        """How far one pixel at the mask's centroid spans on the plane z = plane_z_m [m]."""
+        plane = Plane(np.array([0.0, 0.0, plane_z_m]), np.array([0.0, 0.0, 1.0]))
+        centre = region_centroid_px(mask)
+        step = pixel_to_plane_world(self.pinhole, centre + np.array([1.0, 0.0]), plane)
+        return float(np.linalg.norm(step - pixel_to_plane_world(self.pinhole, centre, plane)))
 
     def delta_m(self, view_a: ObjectView, view_b: ObjectView, delta: DeltaSpec) -> np.ndarray | None:
         """δ between two regions as the step measures it; None when it measures none or a region
@@ -118,14 +194,14 @@ class Eye:
 
     def centroids_on_plane(self, region_a: str, region_b: str, plane_z_m: float) -> np.ndarray:
         """Both regions' centroids on the plane z = plane_z_m, as a 2x3 array [m, world]."""
+        return self.mask_centroids_on_plane((self.view(region_a).mask, self.view(region_b).mask), plane_z_m)
+
+    def mask_centroids_on_plane(self, masks: tuple[np.ndarray, ...], plane_z_m: float) -> np.ndarray:
+        """Each mask's centroid on the plane z = plane_z_m (Nx3 [m, world]); all NaN when one is empty."""
         plane = Plane(np.array([0.0, 0.0, plane_z_m]), np.array([0.0, 0.0, 1.0]))
-        points = []
-        for region in (region_a, region_b):
-            mask = self.view(region).mask
-            if not mask.any():
-                return np.full((2, 3), np.nan)
-            points.append(pixel_to_plane_world(self.pinhole, region_centroid_px(mask), plane))
-        return np.array(points)
+        if not all(mask.any() for mask in masks):
+            return np.full((len(masks), 3), np.nan)
+        return np.array([pixel_to_plane_world(self.pinhole, region_centroid_px(mask), plane) for mask in masks])
 
     def _delta(self, view_a: ObjectView, view_b: ObjectView, delta: DeltaSpec) -> tuple[np.ndarray, float | None]:
         if not delta.components:

@@ -62,11 +62,14 @@ def attempts_table(ticks: list[dict]) -> list[str]:
                 check = pending_check.pop(event["step"], {})
                 truth = (check.get("ground_truth") or {}).get("relation", "-")
                 delta = check.get("delta_m")
+                bound = check.get("delta_bound_m")
+                delta_text = f"{_fmt(delta)}±{bound * 1e3:.0f}mm" if delta and bound else _fmt(delta) if delta else "-"
                 rows.append(
                     f"{event['step']:14s} {event['attempt']:>3d}  Θ={_fmt(event['theta']):18s} "
                     f"ε={_fmt(event['epsilon']):6s} S={(event['relation'] or '-'):13s} "
-                    f"δ={_fmt(delta) if delta else '-':16s} truth={str(truth):13s} "
+                    f"δ={delta_text:22s} truth={str(truth):13s} "
                     f"{event['outcome']}" + (f" → Θ={_fmt(event['theta_next'])}" if 'theta_next' in event else "")
+                    + (f"  (cannot tell: {event['cannot_tell']})" if event.get("cannot_tell") else "")
                     + (f"  frame {check['frame']}" if check.get("frame") else ""))
     return rows
 

@@ -12,18 +12,36 @@ import numpy as np
 from perception.hierarchy import Relation
 
 
-def goal_met(goal: str, relation: Relation, expected: Relation | None, delta_norm_m: float | None,
-             delta0_m: float) -> bool:
-    """Alg. 1/2's exit test.
+def goal_met(goal: str, relation: Relation | None, expected: Relation | None, delta_norm_m: float | None,
+             delta0_m: float, delta_bound_m: float = 0.0) -> bool:
+    """Alg. 1/2's exit test, sure of itself: δ's bound b [m] counts against the goal.
 
-    aligned: S is the expected relation and |δ| < δ0 (δ unmeasured counts as aligned).
-    apart:   S is independent and |δ| > δ0 (the separating operations, Op.2 and Op.6).
+    aligned: S is the expected relation and |δ| + b < δ0 (δ unmeasured counts as aligned).
+    apart:   S is independent and |δ| − b > δ0 (the separating operations, Op.2 and Op.6).
+    A relation of None (the camera cannot tell) reaches no goal.
     """
+    if relation is None:
+        return False
     if goal == "aligned":
-        return relation is expected and (delta_norm_m is None or delta_norm_m < delta0_m)
+        return relation is expected and (delta_norm_m is None or delta_norm_m + delta_bound_m < delta0_m)
     if goal == "apart":
-        return relation is Relation.INDEPENDENT and (delta_norm_m is None or delta_norm_m > delta0_m)
+        return relation is Relation.INDEPENDENT and (delta_norm_m is None or delta_norm_m - delta_bound_m > delta0_m)
     raise ValueError(f"unknown goal {goal!r}; valid: aligned, apart")
+
+
+def accompanied(look_before: np.ndarray, look_after: np.ndarray, delta0_m: float,
+                min_motion_m: float) -> tuple[bool, float, float, np.ndarray]:
+    """Op.4's test (the paper confirms lifting so): B moved with A between two looks.
+
+    look_before, look_after: A's and B's centres on the δ plane (2x3 [m, world]; NaN: not seen).
+    Returns (accompanied, A's motion [m], B's lag [m], the lag vector (x, y) [m]): accompanied
+    when A moved at least min_motion_m and B's displacement differs from A's by less than δ0.
+    """
+    moved_a, moved_b = look_after[0] - look_before[0], look_after[1] - look_before[1]
+    lag = (moved_b - moved_a)[:2]
+    lag_m = float(np.linalg.norm(lag)) if np.all(np.isfinite(lag)) else float("inf")
+    moved_m = float(np.linalg.norm(moved_a[:2])) if np.all(np.isfinite(moved_a)) else 0.0
+    return moved_m >= min_motion_m and lag_m < delta0_m, moved_m, lag_m, lag
 
 
 def alg1_update(theta: np.ndarray, delta_m: np.ndarray | None, eta: float) -> np.ndarray:

@@ -18,11 +18,13 @@ import numpy as np
 import py_trees
 from py_trees.common import Status
 
+from executive.behaviours import AccompanyCheck
 from executive.builder import build_tree, preorder, structure
 from executive.context import RunContext
 from executive.eye import PERCEPTION_PERIOD_S, Eye
 from executive.tracking import RegionTracking
 from executive.log import LOG_FORMAT, TreeLog
+from executive.policy import accompanied
 from executive.specs import TaskSpec
 from sims.scenes import SCENES
 
@@ -123,26 +125,23 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
         tree.visitors.append(visited)
         status, reason = "tick_limit", f"no outcome after {task.max_ticks} ticks"
         steps_by_id = {step.id: step for step in task.steps}
+        true_looks: dict[str, np.ndarray] = {}  # step → where the rendered regions were at its look
         for tick in range(1, task.max_ticks + 1):
             context.events.clear()
-            tree.tick()
+            with scene.station.sealed():  # the tree decides from the camera and the encoders only
+                tree.tick()
             frames = []
             for event in context.events:
                 if event["event"] == "check":
                     if event.get("frame"):
                         frames.append(event["frame"])
-                    if event["relation"] not in ("accompanied", "left_behind"):
-                        (object_a, links_a), (object_b, links_b) = (entry.regions[r] for r in event["pair"])
-                        # Rendered once, for both the true relation and the true δ.
-                        templates = (scene.station.template(object_a, links_a),
-                                     scene.station.template(object_b, links_b))
-                        truth = scene.station.true_relation(object_a, object_b, links_a=links_a, links_b=links_b,
-                                                            templates=templates)
-                        event["ground_truth"] = {"relation": None if truth is None else truth.value}
-                        true_delta = context.eye.delta_m(*templates, steps_by_id[event["step"]].delta)
-                        if true_delta is not None:
-                            event["ground_truth"]["delta_m"] = true_delta.tolist()
+                    event["ground_truth"] = _check_truth(event, steps_by_id[event["step"]], entry, scene,
+                                                         context.eye, true_looks)
                     checks.append(event)
+                elif event["event"] == "look":
+                    step = steps_by_id[event["step"]]
+                    true_looks[step.id] = context.eye.mask_centroids_on_plane(
+                        _templates(entry, scene, event["pair"]), step.delta.plane_z_m)
                 elif event["event"] == "attempt":
                     attempts.append(event)
             if options.log_ticks:
@@ -156,7 +155,8 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
                 break
             scene.station.step_control()
             if context.eye.tracking is not None and tick % perception_ticks == 0:
-                context.eye.perceive()
+                with scene.station.sealed():
+                    context.eye.perceive()
             if tick % FAULT_CHECK_EVERY_TICKS == 0 and (faults := scene.station.faults()):
                 status = "fault"
                 reason = "; ".join(f"{f.object_name} {f.reason}" for f in faults)
@@ -179,6 +179,35 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
                      success_ground_truth=success_truth, log_path=log.path, frames_dir=frames_dir,
                      checks=checks, attempts=attempts, reason=reason, signum=signum, tree=nodes,
                      coverage=visited.coverage if visited is not None else {})
+
+
+def _templates(entry, scene, pair: list[str]) -> tuple[np.ndarray, np.ndarray]:
+    """The pair's regions rendered alone now (ground truth: evaluation only)."""
+    (object_a, links_a), (object_b, links_b) = (entry.regions[region] for region in pair)
+    return scene.station.template(object_a, links_a).mask, scene.station.template(object_b, links_b).mask
+
+
+def _check_truth(event: dict, step, entry, scene, eye: Eye, true_looks: dict[str, np.ndarray]) -> dict:
+    """What the check should have seen, from the simulator (evaluation only, after the tick):
+    the relation and δ of the regions rendered alone, or for an accompany check whether the
+    rendered B moved with A since the step's look."""
+    if event["goal"] == "accompany":
+        before = true_looks.get(step.id)
+        if before is None:
+            return {"relation": None}
+        after = eye.mask_centroids_on_plane(_templates(entry, scene, event["pair"]), step.delta.plane_z_m)
+        went_with, _, _, lag = accompanied(before, after, step.params["delta0_m"], AccompanyCheck.min_motion_m)
+        return {"relation": "accompanied" if went_with else "left_behind",
+                "delta_m": np.nan_to_num(lag, nan=0.0, posinf=0.0, neginf=0.0).tolist()}
+    (object_a, links_a), (object_b, links_b) = (entry.regions[region] for region in event["pair"])
+    # Rendered once, for both the true relation and the true δ.
+    templates = (scene.station.template(object_a, links_a), scene.station.template(object_b, links_b))
+    relation = scene.station.true_relation(object_a, object_b, links_a=links_a, links_b=links_b, templates=templates)
+    truth = {"relation": None if relation is None else relation.value}
+    true_delta = eye.delta_m(*templates, step.delta)
+    if true_delta is not None:
+        truth["delta_m"] = true_delta.tolist()
+    return truth
 
 
 def _eye(task: TaskSpec, entry, scene, frames_dir: Path | None, seed: int) -> Eye:

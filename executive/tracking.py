@@ -17,7 +17,7 @@ import numpy as np
 from perception.hierarchy import ObjectView
 from perception.segment import (SegmentParams, best_label_match_shift, colour_labels, reference_colours,
                                 segment_deformable)
-from perception.tracker import PlanarTracker, TrackerParams
+from perception.tracker import PlanarTracker, TrackEstimate, TrackerParams
 
 # Fewer samples than the tracker's defaults: checks need a region every 0.2 s, and the
 # simulator's render already costs ~65 ms a frame.
@@ -122,6 +122,12 @@ class RegionTracking:
             if held is not None:
                 poses[held] = arm.kinematics.transform_tool_to_world(arm.joint_positions_rad()).homogeneous
         return poses
+
+    def planar_estimate(self, name: str) -> TrackEstimate | None:
+        """The particle filter's estimate of a planar region (pose, spread, likelihood); None
+        for a deformable one."""
+        follower = self.followers[name]
+        return None if isinstance(follower, DeformableRegion) else follower.estimate
 
     def view(self, name: str) -> ObjectView:
         follower = self.followers[name]

@@ -37,7 +37,7 @@ Everything is numpy and OpenCV on arrays; randomness comes from the Generator pa
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import cv2
 import numpy as np
@@ -86,12 +86,18 @@ class TrackerParams:
 class TrackEstimate:
     """pose: the weighted mean pose (4x4, object to world); view: the template carried there
     (amodal mask and expected colours); likelihood: the best particle's E; effective_particles:
-    1 / Σw², how many particles still carry the estimate."""
+    1 / Σw², how many particles still carry the estimate; spread_world_m: the weighted standard
+    deviation of the particles' positions (x, y, z) [m, world] before resampling — how far
+    apart the poses the image cannot tell from each other lie (zero before the first frame);
+    seen_share: the share of particles under which enough of the boundary was in sight to be
+    judged (0: the object is hidden, and ``likelihood`` says nothing of it)."""
 
     pose: np.ndarray
     view: ObjectView
     likelihood: float
     effective_particles: float
+    spread_world_m: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    seen_share: float = 1.0
 
 
 def _rotation(axis_angle: np.ndarray) -> np.ndarray:
@@ -183,15 +189,17 @@ class PlanarTracker:
         if hidden is not None and params.shield_margin_px:
             size = 2 * params.shield_margin_px + 1
             hidden = cv2.dilate(hidden.astype(np.uint8), np.ones((size, size), np.uint8)) > 0
-        likelihood = self._likelihood(image, self.particles, hidden)
+        likelihood, seen = self._likelihood(image, self.particles, hidden)
         weights = self.weights * likelihood
         total = weights.sum()
         self.weights = weights / total if total > 0 else np.full(params.particles, 1.0 / params.particles)
         best = float(likelihood.max())
         effective = float(1.0 / np.sum(self.weights ** 2))
         mean = _mean_pose(self.particles, self.weights)
+        offsets = self.particles[:, :3, 3] - mean[:3, 3]
+        spread = np.sqrt(self.weights @ offsets ** 2)
         self._resample()
-        self.estimate = self._estimate_view(mean, best, effective)
+        self.estimate = self._estimate_view(mean, best, effective, spread, float(np.mean(seen)))
         return self.estimate
 
     # --- internals -----------------------------------------------------------------------------
@@ -271,7 +279,7 @@ class PlanarTracker:
         differing = (inner_ok & ~inner_match).sum(axis=1) + (outer_ok & outer_match).sum(axis=1)
         colour_term = np.clip(1.0 - differing / region, 0.0, 1.0)
         seen = usable.sum(axis=1) >= 4
-        return np.where(seen, colour_term ** params.colour_power * edge_term, 1e-6)
+        return np.where(seen, colour_term ** params.colour_power * edge_term, 1e-6), seen
 
     def _resample(self) -> None:
         count = self.params.particles
@@ -281,7 +289,8 @@ class PlanarTracker:
         self.follow_share = self.follow_share[indices]
         self.weights = np.full(count, 1.0 / count)
 
-    def _estimate_view(self, pose: np.ndarray, likelihood: float, effective: float | None = None) -> TrackEstimate:
+    def _estimate_view(self, pose: np.ndarray, likelihood: float, effective: float | None = None,
+                       spread_world_m: np.ndarray | None = None, seen_share: float = 1.0) -> TrackEstimate:
         corners = project(self.camera, self._corners_object @ pose[:3, :3].T + pose[:3, 3]).astype(np.float32)
         homography = cv2.getPerspectiveTransform(self._corners_px, corners)
         height, width = self.template.mask.shape
@@ -291,7 +300,9 @@ class PlanarTracker:
                                          flags=cv2.INTER_NEAREST)
         return TrackEstimate(pose=pose, view=ObjectView(mask=mask, appearance=appearance),
                              likelihood=likelihood,
-                             effective_particles=float(self.params.particles if effective is None else effective))
+                             effective_particles=float(self.params.particles if effective is None else effective),
+                             spread_world_m=np.zeros(3) if spread_world_m is None else spread_world_m,
+                             seen_share=seen_share)
 
 
 def _band_samples(mask_u8: np.ndarray, band_px: int, max_points: int) -> tuple[np.ndarray, ...]:

@@ -62,11 +62,12 @@ class CameraSpec:
 
 @dataclass(frozen=True)
 class Frame:
-    """One render. rgb: HxWx3 uint8; body_id / link_index: HxW int32 (−1: nothing drawn)."""
+    """One render. rgb: HxWx3 uint8; body_id / link_index: HxW int32 (−1: nothing drawn) — the
+    segmentation, ground truth: None in a frame taken inside a tick (Station.sealed)."""
 
     rgb: np.ndarray
-    body_id: np.ndarray
-    link_index: np.ndarray
+    body_id: np.ndarray | None
+    link_index: np.ndarray | None
 
 
 def render(client_id: int, camera: CameraSpec, light: Light = Light()) -> Frame:

@@ -9,6 +9,8 @@ station as a context manager, or call ``close``: the client is disconnected in e
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -87,8 +89,20 @@ class StationSpec:
     grasp_right: GraspSpec = GraspSpec()
 
 
+class GroundTruthRead(StationError):
+    """The simulator's state was read while the station was sealed (inside a tick or a
+    perception step): decisions must come from the camera and the robot's own encoders."""
+
+
 class Station:
-    """One simulated station. Objects are added by a scene, by name."""
+    """One simulated station. Objects are added by a scene, by name.
+
+    ``sealed()`` is a context in which reading the simulator's state — object poses and
+    velocities, contacts, renders of one object alone, the render's segmentation — raises
+    GroundTruthRead; the runner holds it over every tick and perception step, and opens it only
+    to evaluate after. ``oracle_template`` stays readable: it is the labelled ablation (regions
+    rendered alone), ground truth by declaration.
+    """
 
     def __init__(self, spec: StationSpec = StationSpec(), gui: bool = False) -> None:
         self.spec = spec
@@ -111,6 +125,21 @@ class Station:
                               spec.grasp_right),
         }
         self._steps = 0
+        self._sealed = False
+
+    @contextmanager
+    def sealed(self) -> Iterator[None]:
+        """Within: any read of the simulator's state raises GroundTruthRead."""
+        self._sealed, before = True, self._sealed
+        try:
+            yield
+        finally:
+            self._sealed = before
+
+    def _truth(self, what: str) -> None:
+        if self._sealed:
+            raise GroundTruthRead(f"{what} reads the simulator's state inside a tick or a perception step; "
+                                  f"decide from the camera frame and the arms' encoders")
 
     # --- lifetime -----------------------------------------------------------------------------
     def __enter__(self) -> "Station":
@@ -142,6 +171,7 @@ class Station:
 
     def pose(self, name: str) -> tuple[np.ndarray, np.ndarray]:
         """Position [m] and orientation (x, y, z, w) of the object's base, world frame."""
+        self._truth(f"pose({name!r})")
         position, orientation = pybullet.getBasePositionAndOrientation(
             self.body(name), physicsClientId=self.client_id)
         return np.array(position), np.array(orientation)
@@ -156,6 +186,7 @@ class Station:
 
     def velocity(self, name: str) -> tuple[np.ndarray, np.ndarray]:
         """Linear [m/s] and angular [rad/s] velocity of the object's base, world frame."""
+        self._truth(f"velocity({name!r})")
         linear, angular = pybullet.getBaseVelocity(self.body(name), physicsClientId=self.client_id)
         return np.array(linear), np.array(angular)
 
@@ -181,15 +212,25 @@ class Station:
 
     # --- camera -------------------------------------------------------------------------------
     def render(self) -> Frame:
-        return render(self.client_id, self.spec.camera)
+        """The head camera's frame; sealed, without the segmentation (what a camera gives)."""
+        frame = render(self.client_id, self.spec.camera)
+        return Frame(frame.rgb, None, None) if self._sealed else frame
 
     def template(self, name: str, links: tuple[int, ...] | None = None) -> ObjectView:
         """The object's appearance and amodal mask, rendered alone (no other body drawn);
-        ``links`` restricts the mask to those links (−1: the base)."""
+        ``links`` restricts the mask to those links (−1: the base). Ground truth: at t = 0 the
+        regions the paper assumes given, after that evaluation only."""
+        self._truth(f"template({name!r})")
+        return render_alone(self.client_id, self.spec.camera, self.body(name), links=links)
+
+    def oracle_template(self, name: str, links: tuple[int, ...] | None = None) -> ObjectView:
+        """``template`` for the oracle ablation (perception: oracle), readable while sealed: a run
+        that asks for it is labelled as reading ground truth."""
         return render_alone(self.client_id, self.spec.camera, self.body(name), links=links)
 
     # --- ground truth (evaluation and logs only) ----------------------------------------------
     def in_contact(self, name_a: str, name_b: str) -> bool:
+        self._truth(f"in_contact({name_a!r}, {name_b!r})")
         return bool(pybullet.getContactPoints(self.body(name_a), self.body(name_b),
                                               physicsClientId=self.client_id))
 

@@ -8,10 +8,12 @@ import py_trees
 import pytest
 from py_trees.common import Status
 
-from executive.behaviours import RecoveryAction, SkillAction, step_blackboard
+from executive.behaviours import HierarchyCheck, RecoveryAction, SkillAction, step_blackboard
 from executive.context import RunContext
+from executive.eye import Observation
 from executive.loader import load_op_templates
 from executive.specs import DeltaSpec, Source, StepSpec
+from perception.hierarchy import Relation
 from skills.skill import SkillFeedback, SkillStatus
 
 
@@ -72,3 +74,93 @@ def test_recovery_is_skipped_before_the_first_attempt():
     recovery.tick_once()
     assert recovery.status is Status.SUCCESS and scene.calls == []
 
+
+
+@dataclass
+class ClockedScene:
+    """A scene whose station has only a clock (the check reads the time, nothing else)."""
+
+    @dataclass
+    class Station:
+        time_s: float = 0.0
+
+    station: Station = field(default_factory=Station)
+
+
+@dataclass
+class ScriptedEye:
+    """Gives the scripted observations in order and counts the looks."""
+
+    observations: list
+    mode: str = "tracked"
+    looks: int = 0
+
+    def check_pair(self, region_a, region_b, delta, label):
+        self.looks += 1
+        return self.observations.pop(0)
+
+
+def bound_scoop_step():
+    step = scoop_step()
+    return StepSpec(id=step.id, template=step.template, bindings={"A": "blade", "B": "egg", "C": "pan"},
+                    skill=step.skill, recovery=None, params={**step.params, "delta0_m": 0.02},
+                    delta=DeltaSpec(plane_z_m=0.0, components=("x",)), source=step.source)
+
+
+def cannot_tell(reason="egg is not in view"):
+    return Observation(None, None, np.zeros(1), None, None, cannot_tell=reason)
+
+
+def seen(relation, delta_m, bound_m):
+    return Observation(relation, None, np.array([delta_m]), abs(delta_m), None, delta_bound_m=bound_m)
+
+
+def first_attempt(step):
+    """What the policy loop writes before its child's first tick."""
+    py_trees.blackboard.Blackboard.set(f"/{step.id}/attempt", 1)
+
+
+def tick_check(check, scene, max_ticks=40, seconds_per_tick=0.05):
+    statuses = []
+    for _ in range(max_ticks):
+        check.tick_once()
+        statuses.append(check.status)
+        scene.station.time_s += seconds_per_tick
+        if check.status is not Status.RUNNING:
+            break
+    return statuses
+
+
+def test_a_check_that_cannot_tell_looks_again_on_later_frames_then_decides():
+    step, scene = bound_scoop_step(), ClockedScene()
+    eye = ScriptedEye([cannot_tell(), seen(Relation.ONE_WAY_DOWN, 0.005, 0.004)])
+    context = RunContext(scene=scene, eye=eye)
+    check = HierarchyCheck("check", step, context)
+    first_attempt(step)
+    statuses = tick_check(check, scene)
+    assert eye.looks == 2 and statuses[-1] is Status.SUCCESS
+    assert statuses[:-1] == [Status.RUNNING] * (len(statuses) - 1)
+    looks = [event for event in context.events if event["event"] == "check"]
+    assert [(e["relation"], e["looking_again"]) for e in looks] == [("cannot_tell", True), ("one_way_down", False)]
+    assert looks[1]["delta_bound_m"] == 0.004
+
+
+def test_a_check_that_never_can_tell_fails_after_its_looks_with_the_reason():
+    step, scene = bound_scoop_step(), ClockedScene()
+    eye = ScriptedEye([cannot_tell()] * 5)
+    context = RunContext(scene=scene, eye=eye)
+    check = HierarchyCheck("check", step, context)
+    first_attempt(step)
+    assert tick_check(check, scene)[-1] is Status.FAILURE
+    assert eye.looks == HierarchyCheck.LOOKS
+    assert check.blackboard.cannot_tell == "egg is not in view" and check.blackboard.relation is None
+    assert "cannot tell after 3 looks" in check.feedback_message
+
+
+def test_an_aligned_reading_within_its_bound_of_delta0_is_a_miss():
+    step, scene = bound_scoop_step(), ClockedScene()
+    eye = ScriptedEye([seen(Relation.ONE_WAY_DOWN, 0.015, 0.008)])  # 15 ± 8 mm against 20 mm
+    check = HierarchyCheck("check", step, RunContext(scene=scene, eye=eye))
+    first_attempt(step)
+    assert tick_check(check, scene) == [Status.FAILURE]
+    assert check.blackboard.delta_bound_m == 0.008 and "15 ± 8 mm" in check.feedback_message

@@ -17,7 +17,8 @@ ROOT = Path(__file__).resolve().parents[2]
 
 def test_bench_cli_ends_with_the_json_summary_and_keeps_every_trial(tmp_path):
     result = subprocess.run([sys.executable, "-m", "executive", "bench", "trees/tasks/lid_on_pan.yaml",
-                             "--trials", "2", "--seed", "2", "--workers", "2", "--json", "--out", str(tmp_path)],
+                             "--trials", "2", "--seed", "2", "--workers", "2", "--perception", "oracle", "--json",
+                             "--out", str(tmp_path)],
                             cwd=ROOT, capture_output=True, text=True, timeout=300)
     assert result.returncode == 0, result.stderr
     summary = json.loads(result.stdout.strip().splitlines()[-1])

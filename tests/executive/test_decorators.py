@@ -167,3 +167,30 @@ def test_group_without_recovery_does_not_restart():
                        GroupSpec(id="serve", max_attempts=3, items=(step,), source=Source("t", 1, 1)), context)
     assert tick_until_done(group, context)[-1] is Status.FAILURE
     assert group.attempt == 1 and len(loop.attempts) == 1
+
+
+class CannotTellAttempt(ScriptedAttempt):
+    """An attempt whose check could not tell: no S, no δ, a reason."""
+
+    def __init__(self, step, script):
+        super().__init__(step, script)
+        self.blackboard.register_key("cannot_tell", access=py_trees.common.Access.WRITE)
+
+    def update(self):
+        status = super().update()
+        if status is not Status.RUNNING:
+            self.blackboard.cannot_tell = "lid's region is lost" if self.blackboard.relation is None else None
+        return status
+
+
+def test_a_miss_the_camera_could_not_tell_leaves_theta_and_epsilon_as_they_were():
+    step = make_step("insert", theta0=-6.0, eta=0.5, epsilon0=3.0, eta_epsilon=0.5, epsilon_min=0.5)
+    context = RunContext(scene=FakeScene(), eye=None)
+    script = [(None, None, Status.FAILURE), (Relation.ONE_WAY_DOWN, None, Status.FAILURE),
+              (Relation.MUTUAL, None, Status.SUCCESS)]
+    loop = PolicyLoop("loop", CannotTellAttempt(step, script), step, context, "alg2")
+    assert tick_until_done(loop, context)[-1] is Status.SUCCESS
+    first, second, _ = loop.attempts
+    assert first["relation"] == "cannot_tell" and first["cannot_tell"] == "lid's region is lost"
+    assert (first["theta_next"], first["epsilon_next"]) == ([-6.0], 3.0)  # nothing learnt from it
+    assert (second["theta"], second["theta_next"], second["epsilon_next"]) == ([-6.0], [-3.0], 1.5)

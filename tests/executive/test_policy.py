@@ -52,3 +52,20 @@ def test_alg2_mutual_or_independent_moves_only_by_delta():
 def test_goal_tests_of_both_branches(goal, relation, delta, met):
     expected = Relation.MUTUAL if relation is Relation.MUTUAL else Relation.ONE_WAY_DOWN
     assert goal_met(goal, relation, expected, delta, 0.02) is met
+
+
+@pytest.mark.parametrize("goal, delta, bound, met", [
+    ("aligned", 0.010, 0.000, True),
+    ("aligned", 0.010, 0.009, True),   # 19 mm < 20 mm
+    ("aligned", 0.010, 0.011, False),  # 21 mm: it may be off by more than δ0
+    ("apart", 0.030, 0.009, True),     # at least 21 mm apart
+    ("apart", 0.030, 0.011, False),    # perhaps only 19 mm apart
+])
+def test_goals_count_the_bound_of_delta_against_themselves(goal, delta, bound, met):
+    relation = Relation.ONE_WAY_DOWN if goal == "aligned" else Relation.INDEPENDENT
+    assert goal_met(goal, relation, Relation.ONE_WAY_DOWN, delta, 0.02, bound) is met
+
+
+@pytest.mark.parametrize("goal", ["aligned", "apart"])
+def test_cannot_tell_reaches_no_goal(goal):
+    assert goal_met(goal, None, None, None, 0.02) is False

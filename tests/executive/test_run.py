@@ -6,6 +6,7 @@ import signal
 import subprocess
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import py_trees
@@ -14,6 +15,7 @@ import pytest
 from executive.inspection import render
 from executive.loader import load_task
 from executive.runner import RunOptions, run_task
+from trees import shipped_tasks
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -122,3 +124,15 @@ def test_log_keeps_a_missed_checks_failure_and_then_its_reset(lid_run):
                  and any(e["event"] == "attempt" and e["outcome"] == "retry" for e in line["events"]))
     assert [status for node_id, status, _ in retry["nodes"] if node_id == check_id] == ["FAILURE", "INVALID"]
     assert lid_run.coverage[check_id] == [True, True, True]  # ran, succeeded (2nd attempt), failed (1st)
+
+
+@pytest.mark.parametrize("name", sorted(shipped_tasks()))
+def test_every_shipped_task_decides_without_reading_the_simulators_state(tmp_path, name):
+    """run_task seals the station over every tick and perception step: a read of a pose, a
+    contact, a render of one object alone or the segmentation raises GroundTruthRead there.
+    The first 700 ticks of each shipped task take its first attempts and checks."""
+    py_trees.blackboard.Blackboard.clear()
+    task = replace(load_task(shipped_tasks()[name]), max_ticks=700)
+    result = run_task(task, RunOptions(seed=7, out_dir=tmp_path / name, save_frames=False))
+    assert result.status in ("tick_limit", "success", "failure")
+    assert result.checks, "no check ran: the test would prove nothing"

@@ -145,3 +145,43 @@ def test_empty_initial_region_is_refused():
 def test_bad_parameters_are_refused():
     with pytest.raises(ValueError, match="particles >= 1"):
         TrackerParams(particles=0)
+
+
+
+LIGHT_TABLE = (230, 230, 230)
+
+
+def _contrasted(mask: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    """The red sheet on a light table: edges Canny finds (the dark table's are too faint)."""
+    image = np.where(mask[..., None], np.array((200, 40, 40)), np.array(LIGHT_TABLE))
+    return np.clip(image + rng.normal(0, 6, image.shape), 0, 255).astype(np.uint8)
+
+
+def _still_sheet_tracker(frames: int, sheet_in_view: bool):
+    """A tracker on a sheet that does not move, fed frames that show it, or the table alone."""
+    rng = np.random.default_rng(5)
+    start = pose(0.0, 0.0, 0.0)
+    _, mask = render(start, rng)
+    image = _contrasted(mask, rng)
+    tracker = PlanarTracker(CAMERA, ObjectView(mask, np.where(mask[..., None], image, 0).astype(np.uint8)), start,
+                            np.random.default_rng(1))
+    for _ in range(frames):
+        estimate = tracker.step(_contrasted(mask & sheet_in_view, rng))
+    return estimate, tracker, mask, image
+
+
+def test_the_spread_is_wider_where_the_frame_cannot_tell_the_poses_apart():
+    """With the sheet in view the spread stays near the motion noise (the likelihood is flat to
+    about a pixel); with nothing to see it walks on as the noise adds up."""
+    sharp, _, _, _ = _still_sheet_tracker(30, sheet_in_view=True)
+    blank, _, _, _ = _still_sheet_tracker(30, sheet_in_view=False)
+    assert np.all(sharp.spread_world_m[:2] > 0) and np.all(sharp.spread_world_m[:2] < 0.006)
+    assert np.all(blank.spread_world_m[:2] > 2.0 * sharp.spread_world_m[:2])
+
+
+def test_a_sheet_gone_from_the_frame_is_seen_and_explains_nothing_while_a_hidden_one_is_not_seen():
+    here, tracker, mask, image = _still_sheet_tracker(3, sheet_in_view=True)
+    gone, _, _, _ = _still_sheet_tracker(3, sheet_in_view=False)
+    assert here.seen_share == gone.seen_share == 1.0
+    assert here.likelihood > 0.5 and gone.likelihood < 0.05
+    assert tracker.step(image, None, np.ones_like(mask)).seen_share == 0.0  # all of it covered last frame

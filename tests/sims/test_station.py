@@ -79,3 +79,21 @@ def test_time_advances_by_control_periods_and_close_is_idempotent():
     station.close()
     station.close()
     assert station.client_id == -1
+
+
+def test_sealed_the_station_refuses_every_read_of_its_state_and_frames_carry_no_segmentation(station):
+    from sims.station import GroundTruthRead
+    box = add_box(station.client_id, (0.02, 0.02, 0.02), 0.1, (0.3, 0.0, 0.05), rgba=(0.9, 0.1, 0.1, 1.0))
+    station.add_object("box", box)
+    assert station.render().body_id is not None
+    with station.sealed():
+        for read in (lambda: station.pose("box"), lambda: station.velocity("box"),
+                     lambda: station.transform_object_to_world("box"), lambda: station.template("box"),
+                     lambda: station.in_contact("box", "table"), lambda: station.true_relation("box", "table"),
+                     station.faults):
+            with pytest.raises(GroundTruthRead, match="inside a tick"):
+                read()
+        frame = station.render()
+        assert frame.rgb.shape[2] == 3 and frame.body_id is None and frame.link_index is None
+        assert station.oracle_template("box").mask.any()  # the labelled ablation stays readable
+    assert np.isfinite(station.pose("box")[0]).all()  # open again after
