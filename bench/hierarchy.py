@@ -7,7 +7,9 @@ Speed: one estimate on a 640x480 render with a large overlap, against
 the same run; the ratio is what counts. Accuracy: rendered two-sheet scenes with every
 perturbation together (noise sigma 8, templates under another light, templates up to 2 px off,
 textures, an arm over the overlap), at two camera heights, against the truth from the
-segmentation buffer, beside the paper's literal per-pixel Eq. 7. The last line is JSON.
+segmentation buffer, beside the paper's literal per-pixel Eq. 7. Then per look class (plain,
+two-tone, printed, photographic sheets; distinct, similar or the same colours) at 0.6 m and
+0.9 m: right, confidently wrong, inconclusive. The last line is JSON.
 """
 
 from __future__ import annotations
@@ -21,7 +23,7 @@ import numpy as np
 
 from perception.hierarchy import ObjectView, Relation, estimate_hierarchy
 from sims.camera import CameraSpec
-from sims.sheet_pairs import ALL_PERTURBATIONS, CLEAN, SHEET_CAMERA, SheetPairRenderer
+from sims.sheet_pairs import ALL_PERTURBATIONS, CLEAN, LOOK_CLASSES, SHEET_CAMERA, SheetPairRenderer
 
 
 def literal_eq7(image: np.ndarray, view_a: ObjectView, view_b: ObjectView) -> Relation:
@@ -107,11 +109,39 @@ def accuracy(camera: CameraSpec, perturbations, cases_per_relation: int, seed: i
             "literal_eq7_accuracy": round(literal / judged, 4), "errors": confusion}
 
 
+def accuracy_by_class(camera: CameraSpec, cases_per_relation: int, seed: int) -> dict:
+    """Per look class (sims.sheet_pairs.LOOK_CLASSES), every camera perturbation on: how often the
+    relation is right, confidently wrong (conclusive and wrong: the case that misleads a tree)
+    and inconclusive (the estimator says it cannot decide), over cases whose truth is clear."""
+    perturbations = dataclasses.replace(ALL_PERTURBATIONS, textured=False)
+    rows = {}
+    with SheetPairRenderer(camera) as renderer:
+        for index, (name, looks) in enumerate(LOOK_CLASSES.items()):
+            rng = np.random.default_rng([seed, index])
+            right = wrong_sure = unsure = judged = 0
+            for relation in Relation:
+                for _ in range(cases_per_relation):
+                    case = renderer.render_case(rng, relation, perturbations, looks)
+                    if case.truth is None:
+                        continue
+                    judged += 1
+                    result = estimate_hierarchy(case.image, case.view_a, case.view_b)
+                    right += result.conclusive and result.relation is case.truth
+                    wrong_sure += result.conclusive and result.relation is not case.truth
+                    unsure += not result.conclusive
+            rows[name] = {"cases": judged, "right": round(right / judged, 4),
+                          "confidently_wrong": round(wrong_sure / judged, 4),
+                          "inconclusive": round(unsure / judged, 4)}
+    return rows
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--cases-per-relation", type=int, default=100)
     parser.add_argument("--seed", type=int, default=2026)
     parser.add_argument("--repeats", type=int, default=200)
+    parser.add_argument("--class-cases-per-relation", type=int, default=50,
+                        help="cases per relation in each look class (sims.sheet_pairs.LOOK_CLASSES)")
     args = parser.parse_args()
 
     speed = {
@@ -130,7 +160,13 @@ def main() -> None:
     for index, (name, (camera, perturbations)) in enumerate(sets.items()):
         results[name] = accuracy(camera, perturbations, args.cases_per_relation, args.seed + index)
         print(f"{name}: {results[name]}")
-    print(json.dumps({"bench": "hierarchy", "speed": speed, "accuracy": results}))
+    by_class = {}
+    for height_m in (0.6, 0.9):
+        camera = dataclasses.replace(SHEET_CAMERA, eye_world=(0.0, -0.04, height_m))
+        by_class[f"camera_{height_m}m"] = accuracy_by_class(camera, args.class_cases_per_relation, args.seed)
+        for name, row in by_class[f"camera_{height_m}m"].items():
+            print(f"{height_m} m, {name}: {row}")
+    print(json.dumps({"bench": "hierarchy", "speed": speed, "accuracy": results, "by_class": by_class}))
 
 
 if __name__ == "__main__":

@@ -59,6 +59,43 @@ CLEAN = Perturbations()
 ALL_PERTURBATIONS = Perturbations(noise_sigma=8.0, template_light=_TEMPLATE_LIGHT,
                                   misregistration_px=2, textured=True, occluder=True)
 
+TEXTURES = ("two_tone", "printed", "photo")
+COLOUR_PAIRINGS = ("distinct", "similar", "same")
+
+
+@dataclass(frozen=True)
+class SheetLooks:
+    """How the two sheets look, beyond what the camera does to them.
+
+    colours:   "distinct" (palette colours ≥ 0.6 L1 apart), "similar" (0.15–0.4 L1 apart: one hue,
+               two shades) or "same" (one colour).
+    texture_a, texture_b: None (flat), "two_tone" (stripes or checks of the colour and a darker
+               shade), "printed" (a light paper of the colour with dark print: marks ~ a letter
+               wide), "photo" (smooth blotches of colours around it, as a photograph).
+    """
+
+    colours: str = "distinct"
+    texture_a: str | None = None
+    texture_b: str | None = None
+
+    def __post_init__(self) -> None:
+        if self.colours not in COLOUR_PAIRINGS:
+            raise ValueError(f"unknown colours {self.colours!r}; valid: {', '.join(COLOUR_PAIRINGS)}")
+        for texture in (self.texture_a, self.texture_b):
+            if texture is not None and texture not in TEXTURES:
+                raise ValueError(f"unknown texture {texture!r}; valid: {', '.join(TEXTURES)} or None")
+
+
+# The classes the estimator is benched on (bench/hierarchy.py), by name.
+LOOK_CLASSES = {
+    "plain, distinct colours": SheetLooks("distinct"),
+    "two-tone, distinct colours": SheetLooks("distinct", "two_tone", "two_tone"),
+    "printed on both, similar hue": SheetLooks("similar", "printed", "printed"),
+    "printed on plain, similar hue": SheetLooks("similar", "printed", None),
+    "same colour, different texture": SheetLooks("same", "two_tone", "printed"),
+    "photographic on both": SheetLooks("distinct", "photo", "photo"),
+}
+
 
 @dataclass(frozen=True)
 class SheetPairCase:
@@ -97,15 +134,19 @@ class SheetPairRenderer:
             self._textures.cleanup()
 
     def render_case(self, rng: np.random.Generator, relation: Relation,
-                    perturbations: Perturbations = CLEAN) -> SheetPairCase:
-        """Build a scene for ``relation`` from ``rng``, render it, perturb it."""
+                    perturbations: Perturbations = CLEAN, looks: SheetLooks | None = None) -> SheetPairCase:
+        """Build a scene for ``relation`` from ``rng``, render it, perturb it. ``looks``: the
+        sheets' colours and textures (None: distinct colours, two-tone if perturbations.textured)."""
+        if looks is None:
+            texture = "two_tone" if perturbations.textured else None
+            looks = SheetLooks("distinct", texture, texture)
         pybullet.resetSimulation(physicsClientId=self._client)
         self._add_box((0.4, 0.3, 0.01), (0.0, 0.0, -0.01), 0.0, _TABLE_RGB)
-        colour_a, colour_b = _distinct_colours(rng)
+        colour_a, colour_b = _colours(rng, looks.colours)
         body_a, body_b = self._add_sheets(rng, relation, colour_a, colour_b)
-        if perturbations.textured:
-            self._texture(rng, body_a, colour_a)
-            self._texture(rng, body_b, colour_b)
+        for body, colour, texture in ((body_a, colour_a, looks.texture_a), (body_b, colour_b, looks.texture_b)):
+            if texture is not None:
+                self._texture(rng, body, colour, texture)
 
         template_light = perturbations.template_light or Light()
         view_a = render_alone(self._client, self.camera, body_a, template_light)
@@ -194,17 +235,9 @@ class SheetPairRenderer:
             basePosition=position, baseOrientation=pybullet.getQuaternionFromEuler((0.0, 0.0, yaw)),
             physicsClientId=self._client)
 
-    def _texture(self, rng: np.random.Generator, body: int, colour: np.ndarray) -> None:
-        """Two-tone stripes or checks: the sheet's colour and a darker shade of it."""
-        size_px = 64
-        period = int(rng.integers(8, 24))
-        rows, cols = np.mgrid[0:size_px, 0:size_px]
-        if rng.random() < 0.5:
-            pattern = (cols // (period // 2)) % 2
-        else:
-            pattern = ((rows // (period // 2)) + (cols // (period // 2))) % 2
-        dark = colour * rng.uniform(0.55, 0.75)
-        texture = np.where(pattern[..., None] == 0, colour, dark)
+    def _texture(self, rng: np.random.Generator, body: int, colour: np.ndarray, kind: str = "two_tone") -> None:
+        """The sheet's face as an image of ``kind`` (SheetLooks) around its colour."""
+        texture = _texture_image(rng, colour, kind)
         # A new name each time: PyBullet caches textures by file name across resets.
         self._textures_written += 1
         path = Path(self._textures.name) / f"texture_{self._textures_written}.png"
@@ -227,6 +260,42 @@ class SheetPairRenderer:
         # A bar narrower than the overlap: it hides part of it, as an arm reaching across does.
         half = (rng.uniform(0.06, 0.1), rng.uniform(0.15, 0.4) * overlap_radius_m, 0.01)
         self._add_box(half, tuple(point), rng.uniform(-np.pi, np.pi), _ARM_RGB)
+
+
+def _texture_image(rng: np.random.Generator, colour: np.ndarray, kind: str, size_px: int = 64) -> np.ndarray:
+    """A size_px² RGB image in [0, 1] of the texture ``kind`` around ``colour``."""
+    rows, cols = np.mgrid[0:size_px, 0:size_px]
+    if kind == "two_tone":
+        half = int(rng.integers(8, 24)) // 2
+        pattern = (cols // half) % 2 if rng.random() < 0.5 else ((rows // half) + (cols // half)) % 2
+        return np.where(pattern[..., None] == 0, colour, colour * rng.uniform(0.55, 0.75))
+    if kind == "printed":
+        paper = 1.0 - 0.35 * (1.0 - colour)  # the colour as a light paper
+        texture = np.broadcast_to(paper, (size_px, size_px, 3)).copy()
+        ink = colour * rng.uniform(0.15, 0.3)
+        for _ in range(int(rng.integers(25, 45))):  # marks a letter wide, in lines
+            top, left = int(rng.integers(0, size_px - 4)), int(rng.integers(0, size_px - 6))
+            texture[top:top + int(rng.integers(2, 5)), left:left + int(rng.integers(2, 7))] = ink
+        return texture
+    if kind == "photo":
+        field = cv2.GaussianBlur(rng.normal(0.0, 1.0, (size_px, size_px, 3)), (0, 0), sigmaX=6.0)
+        field /= max(np.abs(field).max(), 1e-9)
+        return np.clip(colour + 0.3 * field, 0.0, 1.0)
+    raise ValueError(f"unknown texture {kind!r}; valid: {', '.join(TEXTURES)}")
+
+
+def _colours(rng: np.random.Generator, pairing: str) -> tuple[np.ndarray, np.ndarray]:
+    """Two colours paired as SheetLooks.colours says."""
+    if pairing == "distinct":
+        return _distinct_colours(rng)
+    base = _PALETTE_RGB[rng.integers(len(_PALETTE_RGB))]
+    if pairing == "same":
+        return base, base.copy()
+    for _ in range(100):  # bounded: a shade 0.15–0.4 L1 away, inside [0, 1]
+        other = base + rng.uniform(-0.2, 0.2, 3)
+        if 0.15 <= np.abs(other - base).sum() <= 0.4 and np.all((other >= 0) & (other <= 1)):
+            return base, other
+    raise ValueError(f"no shade of {base} found 0.15-0.4 L1 away")
 
 
 def _distinct_colours(rng: np.random.Generator, min_l1: float = 0.6) -> tuple[np.ndarray, np.ndarray]:
