@@ -117,7 +117,7 @@ def summarise(records: list[dict], task_name: str, recovery: bool) -> dict:
         "false_failure": len(false_failure), "false_failure_seeds": false_failure,
         "cannot_tell": sum(bool(c.get("cannot_tell")) for r in records for c in r["checks"]),
         "cannot_tell_seeds": cannot_tell,
-        "crashes": sum(r["status"] == "crash" for r in records),
+        "crashes": sum(r["status"] in ("crash", "error") for r in records),
         "median_delta_error_mm": _median_delta_error_mm(checks),
     }
 

@@ -1,4 +1,4 @@
-"""The command line: ``executive run | validate | inspect | view | export | ops | bench | report``
+"""The command line: ``executive run | validate | inspect | view | export | ops | skills | bench | report``
 (also ``python -m executive``).
 
 Exit codes: 0 the tree succeeded (or the files are valid), 1 the tree failed (bench: a trial
@@ -75,6 +75,8 @@ def _parser() -> argparse.ArgumentParser:
     export.add_argument("-o", "--output", type=Path, default=None, metavar="FILE",
                         help="where to write it (default: btlog beside the log as tree.btlog; xml to stdout)")
     commands.add_parser("ops", help="list the eight operation templates")
+    skills = commands.add_parser("skills", help="each scene's skills with their contracts")
+    skills.add_argument("scene", nargs="?", default=None, help="one scene (default: all)")
     bench = commands.add_parser("bench", help="many seeded trials: success rates, attempts, agreement")
     bench.add_argument("task", type=Path, metavar="TASK.yaml")
     bench.add_argument("--trials", type=int, required=True)
@@ -133,6 +135,22 @@ def _ops(args: argparse.Namespace) -> int:
         seen = f"{a} {template.check.expect.value} {b}" if template.check.expect else f"{b} moves with {a}"
         print(f"Op.{template.number} {template.name:9s} {template.algorithm}  {template.change:40s} "
               f"check: {seen} ({template.check.goal})")
+    return EXIT_SUCCESS
+
+
+def _skills(args: argparse.Namespace) -> int:
+    """What each skill moves, the Θ it takes and its bounds, what it needs in hand, what it recovers."""
+    from executive.errors import choices_hint
+    from sims.scenes import SCENES
+    if args.scene is not None and args.scene not in SCENES:
+        print(f"{args.scene}:1:1: unknown scene{choices_hint(args.scene, SCENES)}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    for name, entry in SCENES.items():
+        if args.scene in (None, name):
+            held = ", ".join(entry.held_at_start) or "nothing"
+            print(f"{name} (hands hold {held} at t = 0):")
+            for contract in entry.contracts.values():
+                print(f"  {contract.describe()}")
     return EXIT_SUCCESS
 
 
@@ -266,7 +284,7 @@ def _bench(args: argparse.Namespace) -> int:
     return EXIT_FAILURE if summary["crashes"] else EXIT_SUCCESS
 
 
-_COMMANDS = {"ops": _ops, "validate": _validate, "inspect": _inspect, "view": _view, "export": _export,
+_COMMANDS = {"ops": _ops, "skills": _skills, "validate": _validate, "inspect": _inspect, "view": _view, "export": _export,
              "run": _run, "bench": _bench, "report": _report}
 
 

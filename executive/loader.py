@@ -252,6 +252,8 @@ def _load_task(path: Path, templates: dict[str, OpTemplate], stack: tuple[Path, 
         success = errors.attempt(_choice, root["success"], "success (ground truth)", scene.truths)
         items = errors.attempt(_items, root["steps"], path, scene_name, scene, templates, stack, includes,
                                errors) or []
+    if scene_name is not None and not stack:  # the whole task, includes spliced in
+        _check_held(_flatten(items), SCENES[scene_name], errors)
     seen: dict[str, Source] = {}
     for item in _all_items(items):
         if item.id in seen:
@@ -345,12 +347,64 @@ def _step(node: Located, templates: dict[str, OpTemplate], scene) -> StepSpec:
         for name, value in _mapping(fields["params"], "params", (), tuple(template.params)).items():
             params[name] = _param_value(template.params[name], value)
     _check_theta(params["theta0"], delta, template.algorithm, fields.get("params", node))
+    _check_contract(scene, template, fields, skill, recovery, params["theta0"], node)
     for lower, upper in (("epsilon_min", "epsilon0"),):
         if lower in params and params[lower] > params[upper]:
             raise fields.get("params", node).error(f"{lower} = {params[lower]} exceeds {upper} = {params[upper]}")
     step_id = _string(fields["id"], "id") if "id" in fields else template.name
     return StepSpec(id=step_id, template=template, bindings=bindings, skill=skill, recovery=recovery,
                     params=params, delta=delta, source=_source(node))
+
+
+def _check_contract(scene, template: OpTemplate, fields: dict[str, Located], skill: str, recovery: str | None,
+                    theta0: Any, node: Located) -> None:
+    """The step against its skill's contract (skills.contract): Θ's size and bounds, role A bound
+    to what the skill moves, and a recovery that recovers this skill."""
+    contract = scene.contracts.get(skill)
+    if contract is not None:
+        where = fields.get("params", node)
+        values = list(theta0) if isinstance(theta0, tuple) else [theta0]
+        if contract.theta is None:
+            raise fields["skill"].error(f"skill {skill!r} takes no Θ, so it cannot perform a step; it is a "
+                                        f"recovery for {', '.join(contract.recovers) or 'no skill'}")
+        if len(values) not in contract.theta.sizes:
+            raise where.error(f"theta0 has {len(values)} value(s); skill {skill!r} takes "
+                              f"{contract.theta.describe()} (set params.theta0, and delta.components for "
+                              f"the δ that corrects it)")
+        for value in values:
+            if not contract.theta.low <= value <= contract.theta.high:
+                raise where.error(f"theta0 value {value:g} is out of skill {skill!r}'s bounds: "
+                                  f"{contract.theta.describe()}")
+        mover_role = template.roles[0]
+        region = fields["bind"].value[mover_role].value
+        moved = scene.regions[region][0]
+        if moved != contract.moves:
+            raise fields["bind"].error(f"role {mover_role} of {template.name} is what the skill moves, and "
+                                       f"{skill!r} moves the {contract.moves}; {mover_role} is bound to {region!r} "
+                                       f"(the {moved}): swap the roles?")
+    if recovery is not None and (recovering := scene.contracts.get(recovery)) is not None \
+            and skill not in recovering.recovers:
+        raise fields["recovery"].error(f"{recovery!r} is a recovery for {', '.join(recovering.recovers) or 'no skill'}"
+                                       f", not for {skill!r}")
+
+
+def _check_held(steps: list[StepSpec], scene, errors: ErrorCollector) -> None:
+    """What each step's skill needs in hand against what the hands hold by then, from the
+    scene's start through the steps before it, in order."""
+    held = set(scene.held_at_start)
+    for step in steps:
+        contract = scene.contracts.get(step.skill)
+        if contract is None:
+            continue
+        if contract.held_before and contract.held_before not in held:
+            errors.attempt(_raise, TaskFileError(
+                step.source.path, step.source.line, step.source.column,
+                f"skill {step.skill!r} needs the {contract.held_before} in hand; by this step the hands hold "
+                f"{', '.join(sorted(held)) or 'nothing'}"))
+        if contract.held_after == contract.moves:
+            held.add(contract.moves)
+        else:
+            held.discard(contract.moves)
 
 
 def _delta(node: Located) -> DeltaSpec:

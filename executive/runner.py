@@ -58,7 +58,8 @@ class RunOptions:
 
 @dataclass(frozen=True)
 class RunResult:
-    """status: success, failure, tick_limit, fault or interrupted. success_ground_truth: the
+    """status: success, failure, tick_limit, fault, interrupted or error (an exception inside the
+    run, its message the reason). success_ground_truth: the
     task's own ground-truth predicate at the end. checks: every check (with the true relation,
     labelled ground truth); attempts: every policy-loop attempt. tree: the nodes as the log's
     header lists them; coverage: each node id's [ran, succeeded, failed] over the run."""
@@ -166,6 +167,9 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
         signum = getattr(stop, "signum", signal.SIGINT)
         status, reason = "interrupted", f"stopped by {signal.Signals(signum).name}"
         tick = completed  # a tick the signal cut short before its log line does not count
+    except Exception as error:  # a task that validated ends with its outcome, never a traceback
+        status, reason = "error", f"{type(error).__name__}: {error}"
+        tick = completed
     finally:
         truth = {} if scene.station.client_id < 0 else scene.ground_truth()
         time_s = scene.station.time_s

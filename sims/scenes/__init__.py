@@ -9,7 +9,7 @@
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -28,6 +28,8 @@ class SceneEntry:
     regions: dict[str, tuple[str, tuple[int, ...] | None]]  # region name -> (object, links; None: all)
     truths: tuple[str, ...]  # names of the scene's ground-truth predicates (evaluation only)
     deformable: tuple[str, ...] = ()  # objects whose region perception cuts anew (graph cuts)
+    contracts: dict = field(default_factory=dict)  # skill name -> skills.contract.SkillContract
+    held_at_start: tuple[str, ...] = ()  # what the hands hold at t = 0
 
 
 SCENES: dict[str, SceneEntry] = {
@@ -37,22 +39,27 @@ SCENES: dict[str, SceneEntry] = {
                    egg_spatula.EggSpatulaScene.skill_names, ("spatula", "egg", "pan", "dish"), ("scoop", 0.0),
                    {"spatula": ("spatula", None), "spatula.blade": ("spatula", (-1,)),
                     "egg": ("egg", None), "pan": ("pan", None), "dish": ("dish", None)},
-                   ("egg_on_spatula", "egg_on_dish", "egg_dropped"), deformable=("egg",)),
+                   ("egg_on_spatula", "egg_on_dish", "egg_dropped"), deformable=("egg",),
+                   contracts=egg_spatula.EggSpatulaScene.contracts, held_at_start=("spatula", "pan")),
         SceneEntry("file_folder", "put a file into a folder held in the other hand (Op.7)",
                    insertion.sample_params, insertion.FileFolderScene,
                    insertion.FileFolderScene.skill_names, ("file", "folder"), ("insert", -6.0),
-                   {"file": ("file", None), "folder": ("folder", None)}, ("inside",)),
+                   {"file": ("file", None), "folder": ("folder", None)}, ("inside",),
+                   contracts=insertion.FileFolderScene.skill_contracts(), held_at_start=("file", "folder")),
         SceneEntry("sleeve_card", "slide a sleeve over a card held in the other hand (Op.8)",
                    insertion.sample_params, insertion.SleeveCardScene,
                    insertion.SleeveCardScene.skill_names, ("sleeve", "card"), ("insert", -6.0),
-                   {"sleeve": ("sleeve", None), "card": ("card", None)}, ("inside",)),
+                   {"sleeve": ("sleeve", None), "card": ("card", None)}, ("inside",),
+                   contracts=insertion.SleeveCardScene.skill_contracts(), held_at_start=("sleeve", "card")),
         SceneEntry("lid_on_pan", "put a lid on a pot (Op.1)",
                    lambda rng: lid_pan.sample_params(rng, lid_on_pot=False), lid_pan.LidPanScene,
                    lid_pan.LidPanScene.skill_names, ("lid", "pot"), ("place_lid", (0.0, 0.0)),
-                   {"lid": ("lid", None), "pot": ("pot", None), "table": ("table", None)}, ("lid_seated", "lid_off")),
+                   {"lid": ("lid", None), "pot": ("pot", None), "table": ("table", None)}, ("lid_seated", "lid_off"),
+                   contracts=lid_pan.LidPanScene.contracts, held_at_start=("lid",)),
         SceneEntry("lid_off_pan", "take a lid off a pot and set it aside (Op.2)",
                    lambda rng: lid_pan.sample_params(rng, lid_on_pot=True), lid_pan.LidPanScene,
                    lid_pan.LidPanScene.skill_names, ("lid", "pot"), ("take_lid_off", (0.0, 0.0)),
-                   {"lid": ("lid", None), "pot": ("pot", None), "table": ("table", None)}, ("lid_seated", "lid_off")),
+                   {"lid": ("lid", None), "pot": ("pot", None), "table": ("table", None)}, ("lid_seated", "lid_off"),
+                   contracts=lid_pan.LidPanScene.contracts),
     )
 }

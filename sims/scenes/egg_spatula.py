@@ -24,6 +24,7 @@ from sims.parts import (DishSpec, EggSpec, PanSpec, SpatulaSpec, add_dish, add_e
                         add_spatula, pan_handle_end_local, spatula_grip_local)
 from sims.scenes.holding import TOOL_DOWN, put_in_hand, tool_pose_for
 from sims.station import PhysicsSpec, Station, StationSpec, transform
+from skills.contract import SkillContract, ThetaSpec
 from skills.motion import CartesianPath, SkillSequence, Waypoint
 
 PAN_CENTRE_WORLD = np.array([0.28, 0.05, 0.0])
@@ -71,6 +72,22 @@ class EggSpatulaScene:
 
     name = "egg_spatula"
     skill_names = ("scoop", "lift", "place_on_dish", "withdraw", "shake_pan")
+    contracts = {contract.name: contract for contract in (
+        SkillContract("scoop", "push the blade along the pan under the egg", "spatula",
+                      ThetaSpec((1, 2), "the blade's aim short of the egg's nominal place along x, "
+                                "then to its right (−y)", "m", -0.15, 0.15),
+                      held_before="spatula", held_after="spatula"),
+        SkillContract("lift", "tip the blade's front up and raise it", "spatula",
+                      ThetaSpec((1,), "height", "m", 0.0, 0.2), held_before="spatula", held_after="spatula"),
+        SkillContract("place_on_dish", "carry the egg over the dish and tip it off", "spatula",
+                      ThetaSpec((1,), "standoff from the dish's nominal centre along y", "m", -0.1, 0.1),
+                      held_before="spatula", held_after="spatula"),
+        SkillContract("withdraw", "pull the blade back and up, out from under the egg", "spatula",
+                      ThetaSpec((1,), "distance pulled back", "m", 0.0, 0.3),
+                      held_before="spatula", held_after="spatula"),
+        SkillContract("shake_pan", "jerk the pan so the egg slides back to its middle", "pan",
+                      held_before="pan", held_after="pan", recovers=("scoop",)),
+    )}
 
     def __init__(self, params: EggSceneParams, gui: bool = False) -> None:
         self.params = params

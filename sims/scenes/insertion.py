@@ -32,6 +32,7 @@ from sims.panda import GraspSpec
 from sims.parts import BendingSheetSpec, FolderSpec, add_bending_sheet, add_box, add_folder
 from sims.scenes.holding import TOOL_DOWN, put_in_hand, tool_pose_for
 from sims.station import PhysicsSpec, Station, StationSpec, mount, transform
+from skills.contract import SkillContract, ThetaSpec
 from skills.motion import CartesianPath, Waypoint
 
 SHEET_HALF_EXTENTS_M = (0.09, 0.13, 0.0005)
@@ -103,6 +104,13 @@ class InsertionScene:
     """Shared by FileFolderScene and SleeveCardScene; Θ is the bend angle [deg]."""
 
     skill_names = ("insert",)
+
+    @classmethod
+    def skill_contracts(cls) -> dict[str, SkillContract]:
+        return {"insert": SkillContract(
+            "insert", f"bend the wrist and slide the {cls.moving} in", cls.moving,
+            ThetaSpec((1,), "the wrist's bend about x (positive: leading edge up)", "deg", -20.0, 10.0),
+            held_before=cls.moving, held_after=cls.moving)}
     moving: str
     still: str
     moving_is_container: bool

@@ -21,6 +21,7 @@ from sims.panda import GraspSpec
 from sims.parts import LidSpec, PanSpec, add_lid, add_pan
 from sims.scenes.holding import TOOL_DOWN, put_in_hand, tool_pose_for
 from sims.station import PhysicsSpec, Station, StationSpec, transform
+from skills.contract import SkillContract, ThetaSpec
 from skills.motion import CartesianPath, Grasp, Hold, Release, SkillSequence, Waypoint
 from skills.primitives import slide
 
@@ -62,6 +63,16 @@ class LidPanScene:
 
     name = "lid_pan"
     skill_names = ("place_lid", "take_lid_off", "grip_harder")
+    # Both take hold of the lid where the robot last left it when the hand is empty, and let go.
+    contracts = {contract.name: contract for contract in (
+        SkillContract("place_lid", "carry the lid over the aim and lower it onto the pot", "lid",
+                      ThetaSpec((2,), "the aim's standoff from the pot's nominal place along x and y", "m",
+                                -0.1, 0.1)),
+        SkillContract("take_lid_off", "lift the lid and set it down beside the pot", "lid",
+                      ThetaSpec((2,), "standoff from the aside place along x and y", "m", -0.1, 0.1)),
+        SkillContract("grip_harder", "open the hand: the next grip on the knob where the lid was taken "
+                      "squeezes twice as hard", "lid", recovers=("take_lid_off",)),
+    )}
 
     def __init__(self, params: LidSceneParams, gui: bool = False) -> None:
         self.params = params

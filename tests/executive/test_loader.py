@@ -10,6 +10,7 @@ from executive.builder import build_tree
 from executive.context import RunContext
 from executive.errors import TaskFileError
 from executive.loader import OPS_DIRECTORY, load_op_template, load_op_templates, load_task
+from executive.specs import Source
 
 TREES = Path(__file__).resolve().parents[2] / "trees"
 TASKS = sorted((TREES / "tasks").glob("*.yaml"))
@@ -145,3 +146,52 @@ def test_a_step_can_merge_another_steps_params_and_override_some(tmp_path):
     first, second = load_task(task).steps
     assert first.params["eta"] == 1.0 and second.params["eta"] == 0.5
     assert second.params["max_attempts"] == 5 and second.params["theta0"] == first.params["theta0"]
+
+
+MISFITS = {
+    "a lid step without its Θ and δ": (
+        "lid_on_pan", "lid_seated", "  - op: cover\n    bind: {A: lid, B: pot, C: table}\n    skill: place_lid\n",
+        "6:5", "theta0 has 1 value(s); skill 'place_lid' takes Θ of 2 value(s)"),
+    "an insertion with a Θ per δ component it cannot take": (
+        "file_folder", "inside", "  - op: insert\n    bind: {A: file, B: folder}\n    skill: insert\n"
+        "    delta: {plane_z_m: 0.0, components: [x, y]}\n    params: {theta0: [-6.0, 0.0, 0.0]}\n",
+        "10:13", "theta0 has 3 value(s); skill 'insert' takes Θ of 1 value(s)"),
+    "a recovery for another skill": (
+        "lid_on_pan", "lid_seated", "  - op: cover\n    bind: {A: lid, B: pot, C: table}\n    skill: place_lid\n"
+        "    recovery: grip_harder\n    delta: {plane_z_m: 0.08, components: [x, y]}\n"
+        "    params: {theta0: [0.0, 0.0]}\n", "9:15", "'grip_harder' is a recovery for take_lid_off, not for 'place_lid'"),
+    "roles swapped": (
+        "sleeve_card", "inside", "  - op: envelop\n    bind: {A: card, B: sleeve}\n    skill: insert\n",
+        "7:11", "'insert' moves the sleeve; A is bound to 'card'"),
+    "a Θ out of the skill's bounds": (
+        "file_folder", "inside", "  - op: insert\n    bind: {A: file, B: folder}\n    skill: insert\n"
+        "    params: {theta0: -45.0}\n", "9:13", "theta0 value -45 is out of skill 'insert''s bounds"),
+}
+
+
+@pytest.mark.parametrize("case", list(MISFITS))
+def test_validate_refuses_a_step_its_skill_cannot_serve(tmp_path, case):
+    scene, success, steps, place, message = MISFITS[case]
+    task = tmp_path / "misfit.yaml"
+    task.write_text(f"format: contact-executive/task/1\ntask: t\nscene: {scene}\nsuccess: {success}\nsteps:\n{steps}")
+    with pytest.raises(TaskFileError) as refused:
+        load_task(task)
+    assert f"{refused.value.line}:{refused.value.column}" == place and message in refused.value.message
+
+
+def test_a_skill_that_needs_something_in_hand_is_refused_where_the_hands_hold_something_else():
+    from types import SimpleNamespace
+
+    from executive.errors import ErrorCollector
+    from executive.loader import _check_held
+    from skills.contract import SkillContract, ThetaSpec
+    aim = ThetaSpec((1,), "aim", "m", -1.0, 1.0)
+    scene = SimpleNamespace(held_at_start=("tray",), contracts={
+        "set_down": SkillContract("set_down", "put the tray down", "tray", aim, held_before="tray"),
+        "carry": SkillContract("carry", "carry the tray", "tray", aim, held_before="tray", held_after="tray")})
+    steps = [SimpleNamespace(skill=name, source=Source("t.yaml", line, 3))
+             for line, name in ((6, "carry"), (9, "set_down"), (12, "carry"))]
+    errors = ErrorCollector()
+    _check_held(steps, scene, errors)
+    assert [(e.line, e.message) for e in errors.errors] == [
+        (12, "skill 'carry' needs the tray in hand; by this step the hands hold nothing")]

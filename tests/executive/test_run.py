@@ -136,3 +136,18 @@ def test_every_shipped_task_decides_without_reading_the_simulators_state(tmp_pat
     result = run_task(task, RunOptions(seed=7, out_dir=tmp_path / name, save_frames=False))
     assert result.status in ("tick_limit", "success", "failure")
     assert result.checks, "no check ran: the test would prove nothing"
+
+
+def test_an_exception_inside_a_run_ends_it_as_an_error_outcome_with_its_message(tmp_path, monkeypatch):
+    from sims.scenes import lid_pan
+
+    def broken(self, standoff_m=None):
+        raise RuntimeError("the hand's driver stopped answering")
+    monkeypatch.setattr(lid_pan.LidPanScene, "place_lid", broken)
+    py_trees.blackboard.Blackboard.clear()
+    result = run_task(load_task(ROOT / "trees" / "tasks" / "lid_on_pan.yaml"),
+                      RunOptions(seed=2, out_dir=tmp_path / "run", save_frames=False))
+    assert result.status == "error" and result.reason == "RuntimeError: the hand's driver stopped answering"
+    lines = [json.loads(line) for line in result.log_path.read_text().splitlines()]
+    assert lines[-1]["type"] == "outcome" and lines[-1]["status"] == "error"
+    assert lines[-1]["ticks"] == len([line for line in lines if line["type"] == "tick"])
