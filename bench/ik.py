@@ -18,8 +18,8 @@ import numpy as np
 import pinocchio as pin
 import pybullet
 
-from skills.ik import IKError, solve_ik
 from sims.station import Station
+from skills.ik import IKError, solve_ik
 
 
 def pinocchio_solve(arm, target: pin.SE3) -> tuple[np.ndarray, float]:

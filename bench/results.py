@@ -58,7 +58,8 @@ def pictured_run(folder: int, trial: int, perception: str) -> list[Path]:
     out_dir = FIGURES / "folder_run"
     for old in out_dir.glob("frames/*.png"):
         old.unlink()
-    result = run_task(replace(load_task(FOLDER_TASK), perception=perception), RunOptions(seed=trial, out_dir=out_dir, save_frames=True,
+    result = run_task(replace(load_task(FOLDER_TASK), perception=perception),
+                      RunOptions(seed=trial, out_dir=out_dir, save_frames=True,
                                                          log_ticks=False, scene_params=folder_params(folder, trial)))
     (out_dir / "tree.jsonl").unlink(missing_ok=True)  # the pictures are what the page shows
     return sorted(result.frames_dir.glob("*.png")) if result.frames_dir else []
@@ -136,7 +137,8 @@ def main() -> None:
     }
     args.out.write_text(markdown(rows, exp1, exp2, args, figures))
     print(args.out.read_text())
-    print(json.dumps({"bench": "results", "perception": args.perception, "table_i": rows, "experiment_1": exp1, "experiment_2": exp2}))
+    print(json.dumps({"bench": "results", "perception": args.perception, "table_i": rows, "experiment_1": exp1,
+                      "experiment_2": exp2}))
 
 
 def markdown(rows: dict, exp1: dict, exp2: dict, args, figures: dict) -> str:
@@ -169,7 +171,8 @@ def markdown(rows: dict, exp1: dict, exp2: dict, args, figures: dict) -> str:
         "did not share):", "", *([f"- {line}" for line in exp1["failures"]] or ["- none"]), "",
         "## Experiment 2: serve the egg (Op.5, 4, 3, 6)", "",
         "| | paper | here |", "|---|---|---|",
-        f"| open loop (`--no-recovery`), success | 4/14 (29 %) | {open_loop['success_rate']:.0%} of {open_loop['trials']} |",
+        f"| open loop (`--no-recovery`), success | 4/14 (29 %) | {open_loop['success_rate']:.0%} "
+        f"of {open_loop['trials']} |",
         f"| with recovery, success | 6/10 (60 %) | {recovery['success_rate']:.0%} of {recovery['trials']} |",
         f"| with recovery, egg not dropped | 9/10 (90 %) | {recovery['not_dropped_rate']:.0%} |",
         f"| estimator on successful manipulations | 10/10 | {share(open_loop['agreement_on_successes'])} open loop, "

@@ -19,7 +19,6 @@ from sims.scenes import SCENES
 from skills.skill import SkillStatus
 
 
-
 def real_time_factor(name: str, seed: int, seconds: float) -> tuple[float, float]:
     entry = SCENES[name]
     scene = entry.build(entry.sample_params(np.random.default_rng(seed)))

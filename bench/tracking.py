@@ -5,7 +5,8 @@
 Sequences are recorded from the scenes (one per seed), a frame every 0.2 s — the executive's
 perception period, for which the motion model's per-frame odds of a grasp slipping are set —
 while a skill moves the object in a hand (the file sliding into the folder past the other hand,
-the spatula's blade through a scoop and a lift, the lid carried onto the pot). Ground truth per frame: the object's amodal
+the spatula's blade through a scoop and a lift, the lid carried onto the pot). Ground truth per
+frame: the object's amodal
 region, rendered alone. Ours gets the region and pose at t = 0 and the hand's motion from the
 joint encoders (Eq. 1), and runs as the executive does: the object's partner in the pair (the
 folder, the egg, the pot) is followed too, and the hierarchy estimate between the two says

@@ -284,8 +284,8 @@ def _bench(args: argparse.Namespace) -> int:
     return EXIT_FAILURE if summary["crashes"] else EXIT_SUCCESS
 
 
-_COMMANDS = {"ops": _ops, "skills": _skills, "validate": _validate, "inspect": _inspect, "view": _view, "export": _export,
-             "run": _run, "bench": _bench, "report": _report}
+_COMMANDS = {"ops": _ops, "skills": _skills, "validate": _validate, "inspect": _inspect, "view": _view,
+             "export": _export, "run": _run, "bench": _bench, "report": _report}
 
 
 if __name__ == "__main__":

@@ -15,9 +15,8 @@ import numpy as np
 
 from executive.specs import DeltaSpec
 from executive.tracking import RegionTracking
-from perception.hierarchy import (HierarchyParams, HierarchyResult, ObjectView, Relation,
-                                  estimate_hierarchy)
-from perception.misalignment import Plane, misalignment_m, region_centroid_px, pixel_to_plane_world
+from perception.hierarchy import HierarchyParams, HierarchyResult, ObjectView, Relation, estimate_hierarchy
+from perception.misalignment import Plane, misalignment_m, pixel_to_plane_world, region_centroid_px
 from perception.overlay import check_picture, write_png
 from sims.camera import Frame
 

@@ -13,8 +13,19 @@ from typing import Any
 
 from executive.errors import ErrorCollector, TaskFileError, choices_hint
 from executive.registry import ALGORITHM_PARAMS, NODE_TYPES
-from executive.specs import (OP_FORMAT, TASK_FORMAT, CheckSpec, DeltaSpec, GroupSpec, OpTemplate,
-                             ParamSpec, Source, StepSpec, TaskSpec, TreeNodeSpec)
+from executive.specs import (
+    OP_FORMAT,
+    TASK_FORMAT,
+    CheckSpec,
+    DeltaSpec,
+    GroupSpec,
+    OpTemplate,
+    ParamSpec,
+    Source,
+    StepSpec,
+    TaskSpec,
+    TreeNodeSpec,
+)
 from executive.yaml_source import Located, load_located
 from perception.hierarchy import Relation
 from sims.scenes import SCENES

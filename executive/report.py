@@ -47,10 +47,11 @@ def _read_bench(bench_dir: Path) -> tuple[list[dict], dict, list[dict]]:
 def _verdict_table(records: list[dict]) -> str:
     """Rows: the tree's verdict; columns: the ground truth."""
     cells = Counter((r["tree_success"], r["success"]) for r in records)
-    row = lambda tree, label: (f"<tr><th>tree says {label}</th>"
-                               f"<td class='{'good' if tree else 'muted'}'>{cells[(tree, True)]}</td>"
-                               f"<td class='{'bad' if tree else 'good'}'>{cells[(tree, False)]}"
-                               f"{' false successes' if tree else ''}</td></tr>")
+    def row(tree, label):
+        return (f"<tr><th>tree says {label}</th>"
+                                   f"<td class='{'good' if tree else 'muted'}'>{cells[(tree, True)]}</td>"
+                                   f"<td class='{'bad' if tree else 'good'}'>{cells[(tree, False)]}"
+                                   f"{' false successes' if tree else ''}</td></tr>")
     return ("<table><tr><th></th><th>world: done (ground truth)</th><th>world: not done</th></tr>"
             + row(True, "success") + row(False, "not success") + "</table>")
 
@@ -102,7 +103,8 @@ def _failed_trials(records: list[dict], bench_dir: Path, out: Path) -> str:
         log = bench_dir / f"seed{record['seed']}" / "tree.jsonl"
         if log.is_file():
             page = write_page(log)
-            link = f"<a href='{escape(str(page.relative_to(out.parent) if page.is_relative_to(out.parent) else page))}'>view</a>"
+            shown = page.relative_to(out.parent) if page.is_relative_to(out.parent) else page
+            link = f"<a href='{escape(str(shown))}'>view</a>"
         verdict = "FALSE SUCCESS" if record["tree_success"] and not record["success"] else record["status"]
         rows.append(f"<tr><td>{record['seed']}</td><td class='{'bad' if verdict == 'FALSE SUCCESS' else ''}'>"
                     f"{escape(verdict)}</td><td>{escape(str(record.get('reason', '')))}</td>"
@@ -116,21 +118,25 @@ def write_report(bench_dir: Path, out: Path | None = None) -> Path:
     out = Path(out) if out is not None else bench_dir / "report.html"
     records, summary, tree = _read_bench(bench_dir)
     trials = len(records)
-    rate = lambda n: f"{n}/{trials} ({n / trials:.0%})" if trials else "-"
+    def rate(n):
+        return f"{n}/{trials} ({n / trials:.0%})" if trials else "-"
     title = f"bench of {summary.get('task', bench_dir.name)}"
     body = [f"<h1>{escape(title)}</h1>",
             f"<p>{trials} trials, seeds {records[0]['seed']}–{records[-1]['seed']}; recovery "
-            f"{'on' if summary.get('recovery', True) else 'off'}; regions {escape(str(summary.get('perception', '?')))}</p>"
+            f"{'on' if summary.get('recovery', True) else 'off'}; "
+            f"regions {escape(str(summary.get('perception', '?')))}</p>"
             if records else "<p>no trials</p>",
             "<h2>Success: the world's ground truth beside the tree's verdict</h2>",
             f"<p>ground truth: {rate(sum(r['success'] for r in records))} · tree's verdict: "
-            f"{rate(sum(r['tree_success'] for r in records))} · crashes: {sum(r['status'] == 'crash' for r in records)}</p>",
+            f"{rate(sum(r['tree_success'] for r in records))} · "
+            f"crashes: {sum(r['status'] in ('crash', 'error') for r in records)}</p>",
             _verdict_table(records),
             "<h2>Attempts</h2>", _histogram(records),
             "<h2>The tree over the trials</h2>", _heat_tree(tree, records),
             "<h2>Failed or misjudged trials</h2>", _failed_trials(records, bench_dir, out)]
     out.write_text(f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>"
-                   f"<meta http-equiv='Content-Security-Policy' content=\"default-src 'none'; style-src 'unsafe-inline'\">"
+                   "<meta http-equiv='Content-Security-Policy' "
+                   "content=\"default-src 'none'; style-src 'unsafe-inline'\">"
                    f"<title>{escape(title)}</title><style>{_STYLE}</style></head><body>{''.join(body)}</body></html>",
                    encoding="utf-8")
     return out

@@ -22,10 +22,10 @@ from executive.behaviours import AccompanyCheck
 from executive.builder import build_tree, preorder, structure
 from executive.context import RunContext
 from executive.eye import PERCEPTION_PERIOD_S, Eye
-from executive.tracking import RegionTracking
 from executive.log import LOG_FORMAT, TreeLog
 from executive.policy import accompanied
 from executive.specs import TaskSpec
+from executive.tracking import RegionTracking
 from sims.scenes import SCENES
 
 FAULT_CHECK_EVERY_TICKS = 60

@@ -61,7 +61,7 @@ class TreeNodeSpec:
 
     kind: str
     args: dict[str, Any]
-    children: tuple["TreeNodeSpec", ...]
+    children: tuple[TreeNodeSpec, ...]
     source: Source
 
 
@@ -110,7 +110,7 @@ class GroupSpec:
 
     id: str
     max_attempts: int
-    items: tuple["StepSpec | GroupSpec", ...]
+    items: tuple[StepSpec | GroupSpec, ...]
     source: Source
 
 

@@ -15,9 +15,14 @@ import cv2
 import numpy as np
 
 from perception.hierarchy import ObjectView
-from perception.segment import (SegmentParams, best_label_match_shift, colour_labels, reference_colours,
-                                segment_deformable)
-from perception.tracker import PlanarTracker, TrackEstimate, TrackerParams
+from perception.segment import (
+    SegmentParams,
+    best_label_match_shift,
+    colour_labels,
+    reference_colours,
+    segment_deformable,
+)
+from perception.tracker import PlanarTracker, TrackerParams, TrackEstimate
 
 # Fewer samples than the tracker's defaults: checks need a region every 0.2 s, and the
 # simulator's render already costs ~65 ms a frame.

@@ -259,7 +259,8 @@ class PlanarTracker:
         def lookup(samples: str):
             pixels = self._pixels(poses, self._points[samples])
             u, v = pixel_indices(pixels)
-            inside = (pixels[..., 0] >= 0) & (pixels[..., 0] < width) & (pixels[..., 1] >= 0) & (pixels[..., 1] < height)
+            inside = (pixels[..., 0] >= 0) & (pixels[..., 0] < width) \
+                & (pixels[..., 1] >= 0) & (pixels[..., 1] < height)
             if hidden is None:
                 return u, v, inside
             last_u, last_v = pixel_indices(self._pixels(self.estimate.pose[None], self._points[samples])[0])

@@ -379,8 +379,9 @@ class FolderSpec:
     """A paper folder: a back sheet, and a front sheet joined to it along the closed edge (+y)
     and sprung open by ``gap_m`` at the opening, where the back sheet's lip of ``lip_m`` sticks
     out beyond the front; the front sheet's edge flares up by ``flare_rad`` over ``flare_m`` and
-    the lip's edge curls down by as much over ``lip_curl_m``, as paper does where it was bent. The body's frame sits at the middle of the back sheet's
-    opening edge, +y into the folder, +z out of its front."""
+    the lip's edge curls down by as much over ``lip_curl_m``, as paper does where it was bent.
+    The body's frame sits at the middle of the back sheet's opening edge, +y into the folder, +z
+    out of its front."""
 
     width_m: float = 0.19
     length_m: float = 0.23

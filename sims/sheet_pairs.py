@@ -121,7 +121,7 @@ class SheetPairRenderer:
         self._textures = tempfile.TemporaryDirectory(prefix="sheet-textures-")
         self._textures_written = 0
 
-    def __enter__(self) -> "SheetPairRenderer":
+    def __enter__(self) -> SheetPairRenderer:
         return self
 
     def __exit__(self, *exc_info: object) -> None:

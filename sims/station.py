@@ -142,7 +142,7 @@ class Station:
                                   f"decide from the camera frame and the arms' encoders")
 
     # --- lifetime -----------------------------------------------------------------------------
-    def __enter__(self) -> "Station":
+    def __enter__(self) -> Station:
         return self
 
     def __exit__(self, *exc_info: object) -> None:

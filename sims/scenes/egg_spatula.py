@@ -20,8 +20,18 @@ from dataclasses import dataclass, replace
 import numpy as np
 import pinocchio as pin
 
-from sims.parts import (DishSpec, EggSpec, PanSpec, SpatulaSpec, add_dish, add_egg, add_pan,
-                        add_spatula, pan_handle_end_local, spatula_grip_local)
+from sims.parts import (
+    DishSpec,
+    EggSpec,
+    PanSpec,
+    SpatulaSpec,
+    add_dish,
+    add_egg,
+    add_pan,
+    add_spatula,
+    pan_handle_end_local,
+    spatula_grip_local,
+)
 from sims.scenes.holding import TOOL_DOWN, put_in_hand, tool_pose_for
 from sims.station import PhysicsSpec, Station, StationSpec, transform
 from skills.contract import SkillContract, ThetaSpec

@@ -11,9 +11,9 @@ import numpy as np
 import pinocchio as pin
 import pybullet
 
-from skills.ik import solve_ik
 from sims.panda import quaternion_xyzw
 from sims.station import Station
+from skills.ik import solve_ik
 
 # Tool z (the approach axis of the Panda hand) pointing down, tool x along world x.
 TOOL_DOWN = pin.rpy.rpyToMatrix(np.pi, 0.0, 0.0)

@@ -20,7 +20,8 @@ TREE = [{"id": "n0", "name": "task", "type": "Sequence", "parent": None, "ports"
          "ports": {"step": "cover", "skill": "place_lid"}}]
 TICKS = [{"tick": 1, "time_s": 0.25, "nodes": [["n2", "RUNNING", ""], ["n1", "RUNNING", ""], ["n0", "RUNNING", ""]]},
          {"tick": 2, "time_s": 0.5, "nodes": [["n2", "SUCCESS", ""], ["n1", "RUNNING", ""], ["n0", "RUNNING", ""]]},
-         {"tick": 3, "time_s": 0.75, "nodes": [["n2", "INVALID", ""], ["n1", "RUNNING", "again"], ["n0", "RUNNING", ""]]},
+         {"tick": 3, "time_s": 0.75,
+          "nodes": [["n2", "INVALID", ""], ["n1", "RUNNING", "again"], ["n0", "RUNNING", ""]]},
          {"tick": 4, "time_s": 1.0, "nodes": [["n2", "SUCCESS", ""], ["n1", "SUCCESS", ""], ["n0", "SUCCESS", ""]]}]
 
 

@@ -12,7 +12,7 @@ from executive.behaviours import step_blackboard
 from executive.context import RunContext
 from executive.decorators import PolicyLoop
 from executive.loader import load_op_templates
-from executive.specs import DeltaSpec, StepSpec, Source
+from executive.specs import DeltaSpec, Source, StepSpec
 from perception.hierarchy import Relation
 
 

@@ -56,7 +56,8 @@ MALFORMED = {
     "bad_component": (HEADER + GOOD_STEP + "    delta: {components: [z]}\n", 9, 26, "unknown delta component 'z'"),
     "missing_steps": (HEADER.replace("steps:\n", ""), 1, 1, "missing 'steps'"),
     "wrong_format": (HEADER.replace("task/1", "task/9") + GOOD_STEP, 1, 9, "format must be"),
-    "duplicate_key": (HEADER + GOOD_STEP.replace("skill: scoop", "skill: scoop\n    skill: lift"), 9, 5, "duplicate key 'skill'"),
+    "duplicate_key": (HEADER + GOOD_STEP.replace("skill: scoop", "skill: scoop\n    skill: lift"), 9, 5,
+                      "duplicate key 'skill'"),
     "duplicate_step_id": (HEADER + GOOD_STEP + GOOD_STEP, 9, 5, "step id 'scoop' is already used"),
     "empty_steps": (HEADER.replace("steps:\n", "steps: []\n"), 5, 8, "non-empty list"),
     "steps_not_a_list": (HEADER.replace("steps:\n", "steps: 3\n"), 5, 8, "non-empty list"),
@@ -112,7 +113,8 @@ def test_include_cycle_is_reported_with_the_chain(tmp_path):
 def test_include_splices_the_other_tasks_steps(tmp_path):
     (tmp_path / "scoop.yaml").write_text(HEADER + GOOD_STEP)
     (tmp_path / "main.yaml").write_text(HEADER + "  - include: scoop.yaml\n" +
-                                        GOOD_STEP.replace("op: scoop", "op: lift").replace("skill: scoop", "skill: lift"))
+                                        GOOD_STEP.replace("op: scoop", "op: lift")
+                                        .replace("skill: scoop", "skill: lift"))
     task = load_task(tmp_path / "main.yaml")
     assert [step.id for step in task.steps] == ["scoop", "lift"]
 
@@ -159,7 +161,8 @@ MISFITS = {
     "a recovery for another skill": (
         "lid_on_pan", "lid_seated", "  - op: cover\n    bind: {A: lid, B: pot, C: table}\n    skill: place_lid\n"
         "    recovery: grip_harder\n    delta: {plane_z_m: 0.08, components: [x, y]}\n"
-        "    params: {theta0: [0.0, 0.0]}\n", "9:15", "'grip_harder' is a recovery for take_lid_off, not for 'place_lid'"),
+        "    params: {theta0: [0.0, 0.0]}\n", "9:15",
+        "'grip_harder' is a recovery for take_lid_off, not for 'place_lid'"),
     "roles swapped": (
         "sleeve_card", "inside", "  - op: envelop\n    bind: {A: card, B: sleeve}\n    skill: insert\n",
         "7:11", "'insert' moves the sleeve; A is bound to 'card'"),

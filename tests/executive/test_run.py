@@ -111,7 +111,8 @@ def test_tracked_regions_carry_the_folder_task_to_the_goal(tmp_path):
 def test_inspect_at_a_tick_lists_only_the_attempts_made_by_then(lid_run):
     first_attempt_ends = next(line["tick"] for line in map(json.loads, lid_run.log_path.read_text().splitlines())
                               if line["type"] == "tick" and any(e["event"] == "attempt" for e in line["events"]))
-    rows = lambda text: [line for line in text.splitlines() if line.startswith("cover_pot ")]
+    def rows(text):
+        return [line for line in text.splitlines() if line.startswith("cover_pot ")]
     assert rows(render(lid_run.log_path, tick=first_attempt_ends - 1)) == []
     assert len(rows(render(lid_run.log_path, tick=first_attempt_ends))) == 1
     assert len(rows(render(lid_run.log_path))) == len(lid_run.attempts)

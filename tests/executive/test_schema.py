@@ -13,7 +13,8 @@ from executive.schema import _object, schema_texts
 from trees import SCHEMAS_DIRECTORY
 
 ROOT = Path(__file__).resolve().parents[2]
-SHIPPED = {"task": sorted((ROOT / "trees" / "tasks").glob("*.yaml")), "op": sorted((ROOT / "trees" / "ops").glob("*.yaml"))}
+SHIPPED = {"task": sorted((ROOT / "trees" / "tasks").glob("*.yaml")),
+           "op": sorted((ROOT / "trees" / "ops").glob("*.yaml"))}
 
 
 def validator(kind: str) -> jsonschema.Draft7Validator:

@@ -6,10 +6,18 @@ import dataclasses
 import numpy as np
 import pytest
 
-from perception.hierarchy import (HierarchyParams, ObjectView, PixelLabel, Relation,
-                                  estimate_hierarchy)
-from tests.perception.synthetic import (ARM_RGB, GREEN_RGB, RED_RGB, compose, flat_view,
-                                        rectangle, shifted, striped_view, with_noise)
+from perception.hierarchy import HierarchyParams, ObjectView, PixelLabel, Relation, estimate_hierarchy
+from tests.perception.synthetic import (
+    ARM_RGB,
+    GREEN_RGB,
+    RED_RGB,
+    compose,
+    flat_view,
+    rectangle,
+    shifted,
+    striped_view,
+    with_noise,
+)
 
 RED_SHEET = flat_view(rectangle(20, 80, 20, 100), RED_RGB)
 GREEN_SHEET = flat_view(rectangle(50, 110, 60, 140), GREEN_RGB)

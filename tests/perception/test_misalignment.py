@@ -3,8 +3,14 @@
 import numpy as np
 import pytest
 
-from perception.misalignment import (PinholeCamera, Plane, misalignment_m, misalignment_px,
-                                     pixel_to_plane_world, region_centroid_px)
+from perception.misalignment import (
+    PinholeCamera,
+    Plane,
+    misalignment_m,
+    misalignment_px,
+    pixel_to_plane_world,
+    region_centroid_px,
+)
 from tests.perception.synthetic import rectangle
 
 # Looking straight down from 1 m: camera x = world x, camera y = −world y, camera z = −world z.

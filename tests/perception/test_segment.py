@@ -3,8 +3,7 @@
 import numpy as np
 import pytest
 
-from perception.segment import (best_label_match_shift, colour_labels, reference_colours,
-                               segment_deformable, trimap)
+from perception.segment import best_label_match_shift, colour_labels, reference_colours, segment_deformable, trimap
 from sims.scenes.egg_spatula import EggSpatulaScene, sample_params
 from skills.skill import SkillStatus
 

@@ -3,6 +3,7 @@ and gives to a push at its leading edge beyond its bending torque."""
 
 import numpy as np
 import pybullet
+
 from sims.parts import BendingSheetSpec, add_bending_sheet
 
 

@@ -6,11 +6,12 @@ import pytest
 
 from perception.hierarchy import Relation
 from sims.scenes import SCENES
-from sims.scenes.egg_spatula import EggSpatulaScene, sample_params as sample_egg
-from sims.scenes.insertion import FileFolderScene, Individual, sample_individual, sample_params as sample_insertion
+from sims.scenes.egg_spatula import EggSpatulaScene
+from sims.scenes.egg_spatula import sample_params as sample_egg
+from sims.scenes.insertion import FileFolderScene, Individual, sample_individual
+from sims.scenes.insertion import sample_params as sample_insertion
 from skills.motion import run_to_end
 from skills.skill import SkillStatus
-
 
 
 def final_state(name, seed, control_steps=150):

@@ -6,9 +6,9 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
+from sims.panda import PANDA_ARM_JOINTS, PANDA_REST_POSTURE_RAD, PANDA_TOOL_FRAME, PANDA_URDF
 from skills.ik import IKError, IKOptions, solve_ik
 from skills.kinematics import ArmKinematics, ArmSpec, FrameNotFound, JointNotFound
-from sims.panda import PANDA_ARM_JOINTS, PANDA_REST_POSTURE_RAD, PANDA_TOOL_FRAME, PANDA_URDF
 
 
 @pytest.fixture(scope="module")

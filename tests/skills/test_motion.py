@@ -4,11 +4,10 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from skills.kinematics import ArmKinematics, ArmSpec
-from skills.motion import (CartesianPath, Hold, SkillSequence, Waypoint, interpolate_pose,
-                           minimum_jerk, run_to_end)
-from skills.skill import SkillStatus
 from sims.panda import PANDA_ARM_JOINTS, PANDA_REST_POSTURE_RAD, PANDA_TOOL_FRAME, PANDA_URDF
+from skills.kinematics import ArmKinematics, ArmSpec
+from skills.motion import CartesianPath, Hold, SkillSequence, Waypoint, interpolate_pose, minimum_jerk, run_to_end
+from skills.skill import SkillStatus
 
 PERIOD_S = 0.01
 
