@@ -1,11 +1,13 @@
 """Throughput: how fast trials run, per task and across workers.
 
-    python bench/throughput.py [--seed 0] [--trials 4] [--tasks serve_egg lid_on_pan ...]
+    python bench/throughput.py [--seed 0] [--trials 8] [--scaling-task file_into_folder] [--tasks ...]
 
 For each task, one trial (the seed given, tracked regions, recovery on) in this process:
 simulated seconds per wall-clock second (the real-time factor; goal for serve_egg: >= 3 on one
-core). Then ``--trials`` trials of serve_egg with 1 worker and with 2 (executive.backends, as
-``executive bench`` runs them): trials per minute and the speed-up (goal: >= 1.8 with 2).
+core). Then ``--trials`` trials of the scaling task with 1 worker and with 2 (executive.backends,
+as ``executive bench`` runs them): trials per minute and the speed-up (goal: >= 1.8 with 2). A
+few trials of very different lengths (serve_egg's retries) measure the longest trial more than
+the workers: the default task's trials are alike.
 Wall-clock times depend on the machine and on what else runs on it; the last line is JSON.
 """
 
@@ -47,7 +49,8 @@ def trials_per_minute(task_path: Path, seeds: list[int], workers: int, out_dir: 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--trials", type=int, default=4, help="serve_egg trials for the worker comparison")
+    parser.add_argument("--trials", type=int, default=8, help="trials for the worker comparison")
+    parser.add_argument("--scaling-task", default="file_into_folder", help="the task the workers are compared on")
     parser.add_argument("--tasks", nargs="+", default=sorted(shipped_tasks()))
     args = parser.parse_args()
     tasks = shipped_tasks()
@@ -57,13 +60,13 @@ def main() -> None:
             per_task[name] = real_time_factor(tasks[name], args.seed, Path(scratch) / name)
             print(f"{name}: {per_task[name]}", flush=True)
         seeds = list(range(args.seed, args.seed + args.trials))
-        scaling = [trials_per_minute(tasks["serve_egg"], seeds, workers, Path(scratch) / f"w{workers}")
+        scaling = [trials_per_minute(tasks[args.scaling_task], seeds, workers, Path(scratch) / f"w{workers}")
                    for workers in (1, 2)]
         for row in scaling:
-            print(f"serve_egg, {row['workers']} worker(s): {row}", flush=True)
+            print(f"{args.scaling_task}, {row['workers']} worker(s): {row}", flush=True)
     speedup = round(scaling[1]["trials_per_minute"] / scaling[0]["trials_per_minute"], 2)
     print(json.dumps({"bench": "throughput", "cores": os.cpu_count(), "seed": args.seed, "tasks": per_task,
-                      "serve_egg_workers": scaling, "speedup_2_workers": speedup}))
+                      "scaling_task": args.scaling_task, "workers": scaling, "speedup_2_workers": speedup}))
 
 
 if __name__ == "__main__":
