@@ -20,6 +20,7 @@ import signal
 from collections.abc import Callable, Iterator, Sequence
 from multiprocessing import get_context
 from multiprocessing.connection import Connection, wait
+from typing import Any
 
 BACKENDS = ("process", "ray")  # the first is the default
 
@@ -34,7 +35,7 @@ def crash_record(seed: int, reason: str) -> dict:
             "where": [], "attempts": {}, "attempt_log": [], "checks": [], "coverage": {}, "tree": []}
 
 
-def run_trials(backend: str, run: Callable[[object], dict], jobs: Sequence, workers: int,
+def run_trials(backend: str, run: Callable[[Any], dict], jobs: Sequence, workers: int,
                address: str | None = None) -> Iterator[dict]:
     """Each job's record as it finishes. jobs have a ``seed``; run must be importable by name
     (a module-level function) so that spawned processes and Ray workers can find it."""

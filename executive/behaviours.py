@@ -19,7 +19,7 @@ from py_trees.common import Access, Status
 from executive.context import RunContext
 from executive.policy import accompanied, goal_met
 from executive.specs import StepSpec
-from skills.skill import SkillStatus
+from skills.skill import Skill, SkillStatus
 
 _SKILL_STATUS = {SkillStatus.RUNNING: Status.RUNNING, SkillStatus.SUCCEEDED: Status.SUCCESS,
                  SkillStatus.FAILED: Status.FAILURE}
@@ -54,7 +54,7 @@ class SkillAction(py_trees.behaviour.Behaviour):
         self.step, self.context, self.skill_name = step, context, skill_name
         self.takes_theta = takes_theta
         self.blackboard = step_blackboard(self, step, reads=("theta",))
-        self.skill = None
+        self.skill: Skill | None = None
 
     @property
     def ports(self) -> dict[str, str]:
@@ -69,6 +69,7 @@ class SkillAction(py_trees.behaviour.Behaviour):
         self.skill.start()
 
     def update(self) -> Status:
+        assert self.skill is not None, "initialise starts the skill before the first update"
         feedback = self.skill.step()
         self.feedback_message = feedback.message
         return _SKILL_STATUS[feedback.status]
@@ -181,6 +182,7 @@ class HierarchyCheck(py_trees.behaviour.Behaviour):
         else:
             delta_text = "" if observation.delta_norm_m is None else \
                 f", |δ| = {observation.delta_norm_m * 1e3:.0f} ± {observation.delta_bound_m * 1e3:.0f} mm"
+            assert observation.relation is not None  # a relation whenever the camera could tell
             self.feedback_message = f"S = {observation.relation.value}{delta_text} (want {want})"
         return Status.SUCCESS if met else Status.FAILURE
 

@@ -159,7 +159,7 @@ def run_bench(task_path: Path, options: BenchOptions) -> dict:
     summary = summarise(records, task.name, options.recovery)
     summary.update(perception=perception, backend=options.backend, requested=options.trials,
                    finished=len(records), interrupted=interrupted)
-    tree = next((r["tree"] for r in records if r.get("tree")), [])
+    tree: list[dict] = next((r["tree"] for r in records if r.get("tree")), [])
     (out_dir / "bench.json").write_text(json.dumps({"summary": summary, "tree": tree}, indent=1), encoding="utf-8")
     return summary
 

@@ -81,14 +81,14 @@ def tree_xml(nodes: list[dict], tree_id: str) -> str:
         element_id, category, builtin = _model(node["type"], node["id"] in parents)
         ports = {name: str(value) for name, value in node.get("ports", {}).items()}
         parent = tree if node["parent"] is None else elements[node["parent"]]
-        elements[node["id"]] = ElementTree.SubElement(parent, element_id, name=node["name"], _uid=str(uid),
-                                                      **ports)
+        elements[node["id"]] = ElementTree.SubElement(parent, element_id,
+                                                      {"name": node["name"], "_uid": str(uid), **ports})
         if not builtin:
             models.setdefault(element_id, (category, set()))[1].update(ports)
     model = ElementTree.SubElement(root, "TreeNodesModel")
-    for element_id, (category, ports) in sorted(models.items()):
+    for element_id, (category, port_names) in sorted(models.items()):
         declared = ElementTree.SubElement(model, category, ID=element_id)
-        for port in sorted(ports):
+        for port in sorted(port_names):
             ElementTree.SubElement(declared, "input_port", name=port)
     ElementTree.indent(root)
     return ElementTree.tostring(root, encoding="unicode", xml_declaration=False)

@@ -58,7 +58,7 @@ def build_node(spec: TreeNodeSpec, step: StepSpec, context: RunContext) -> py_tr
 
 def build_items(items, context: RunContext) -> list[py_trees.behaviour.Behaviour]:
     """Steps become their operation's tree; a group, a GroupRetry around their sequence."""
-    built = []
+    built: list[py_trees.behaviour.Behaviour] = []
     for item in items:
         if isinstance(item, GroupSpec):
             sequence = py_trees.composites.Sequence(name=f"{item.id}: steps", memory=True,
@@ -78,7 +78,7 @@ def build_tree(task: TaskSpec, context: RunContext) -> py_trees.behaviour.Behavi
 def task_structure(task: TaskSpec) -> list[dict]:
     """The tree a task builds, as ``structure`` lists it, without a world: nodes only read the
     scene and the camera when they tick."""
-    nodes, _ = structure(build_tree(task, RunContext(scene=None, eye=None)))
+    nodes, _ = structure(build_tree(task, RunContext(scene=None, eye=None)))  # type: ignore[arg-type]
     return nodes
 
 

@@ -217,8 +217,8 @@ class Eye:
         self.frames_dir.mkdir(parents=True, exist_ok=True)
         path = self.frames_dir / f"check_{self.frames_taken:04d}.png"
         if result is None:
-            write_png(path, frame.rgb)
+            write_png(str(path), frame.rgb)
         else:
-            write_png(path, check_picture(frame.rgb, view_a, view_b, result, title=title, scale=3,
+            write_png(str(path), check_picture(frame.rgb, view_a, view_b, result, title=title, scale=3,
                                           focus_padding_px=40))
         return str(path)

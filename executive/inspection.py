@@ -35,6 +35,7 @@ def stand_in_tree(nodes: list[dict], statuses: dict[str, tuple[str, str]]) -> py
 
     def build(node: dict) -> py_trees.behaviour.Behaviour:
         kids = [build(child) for child in children.get(node["id"], [])]
+        made: py_trees.behaviour.Behaviour
         if node["type"] in _COMPOSITES:
             made = py_trees.composites.Sequence(node["name"], memory=True, children=kids)
         elif node["type"] in _DECORATORS:

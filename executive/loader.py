@@ -67,7 +67,8 @@ def _source(node: Located) -> Source:
 def _mapping(node: Located, what: str, required: tuple[str, ...] | Keys, optional: tuple[str, ...] = ()
              ) -> dict[str, Located]:
     if isinstance(required, Keys):
-        required, optional = required.required, required.optional
+        keys = required
+        required, optional = keys.required, keys.optional
     if not isinstance(node.value, dict):
         raise node.error(f"{what} must be a mapping, got {_kind(node.value)}")
     allowed = required + optional
@@ -138,7 +139,7 @@ def load_op_template(path: str | Path) -> OpTemplate:
     for name in ALGORITHM_PARAMS[algorithm]:
         if name not in params:
             raise root["parameters"].error(f"{algorithm} needs parameter {name!r}")
-    return OpTemplate(number=number, name=_string(root["name"], "name"),
+    return OpTemplate(number=int(number), name=_string(root["name"], "name"),
                       summary=_string(root["summary"], "summary"), change=_string(root["change"], "change"),
                       roles=roles, algorithm=algorithm, check=check, params=params,
                       tree=_tree(root["tree"]), source=_source(node))
@@ -150,7 +151,8 @@ def _check(node: Located, roles: tuple[str, ...]) -> CheckSpec:
     pair_node = fields["pair"]
     if not isinstance(pair_node.value, list) or len(pair_node.value) != 2:
         raise pair_node.error("pair must be a list of two roles, e.g. [A, B]")
-    pair = tuple(_choice(role, "role", roles) for role in pair_node.value)
+    first, second = (_choice(role, "role", roles) for role in pair_node.value)
+    pair = (first, second)
     expect = None
     if kind == "hierarchy":
         if "expect" not in fields:
@@ -249,15 +251,15 @@ def _load_task(path: Path, templates: dict[str, OpTemplate], stack: tuple[Path, 
     errors.attempt(_format, root, TASK_FORMAT)
     name = errors.attempt(_string, root["task"], "task")
     scene_name = errors.attempt(_choice, root["scene"], "scene", SCENES)
-    perception = PERCEPTION_MODES[0]
+    perception: str | None = PERCEPTION_MODES[0]
     if "perception" in root:
         perception = errors.attempt(_choice, root["perception"], "perception", PERCEPTION_MODES)
-    max_ticks = 60_000
+    max_ticks: float | None = 60_000
     if "max_ticks" in root:
         max_ticks = errors.attempt(_number, root["max_ticks"], "max_ticks", *MAX_TICKS_RANGE, True)
     includes: list[str] = []
     items: list[StepSpec | GroupSpec] = []
-    success = None
+    success: str | None = None
     if scene_name is not None:  # steps bind the scene's regions and skills
         scene = SCENES[scene_name]
         success = errors.attempt(_choice, root["success"], "success (ground truth)", scene.truths)
@@ -272,6 +274,9 @@ def _load_task(path: Path, templates: dict[str, OpTemplate], stack: tuple[Path, 
                                                  f"step id {item.id!r} is already used at {seen[item.id]}"))
         seen.setdefault(item.id, item.source)
     errors.raise_any()
+    # raise_any raised if any part failed: each of these is set.
+    assert name is not None and scene_name is not None and perception is not None and success is not None \
+        and max_ticks is not None
     return TaskSpec(name=name, scene=scene_name, perception=perception, success_truth=success,
                     max_ticks=int(max_ticks), steps=tuple(_flatten(items)), source=_source(node),
                     includes=tuple(includes), items=tuple(items))
@@ -433,7 +438,7 @@ def _delta(node: Located) -> DeltaSpec:
         items = fields["goal_offset_m"].value
         if not isinstance(items, list) or len(items) != 2:
             raise fields["goal_offset_m"].error("goal_offset_m must be a list of two numbers [x, y]")
-        goal = tuple(float(_number(item, "goal_offset_m")) for item in items)
+        goal = (float(_number(items[0], "goal_offset_m")), float(_number(items[1], "goal_offset_m")))
     plane = float(_number(fields["plane_z_m"], "plane_z_m", *PLANE_Z_RANGE_M)) if "plane_z_m" in fields else 0.0
     return DeltaSpec(plane_z_m=plane, components=components, goal_offset_m=goal)
 

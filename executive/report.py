@@ -40,7 +40,7 @@ def _read_bench(bench_dir: Path) -> tuple[list[dict], dict, list[dict]]:
             raise LogError(f"{trials_path}:{number}:1: not a JSON line") from None
     records.sort(key=lambda r: r["seed"])
     bench = json.loads(bench_path.read_text(encoding="utf-8")) if bench_path.is_file() else {}
-    tree = bench.get("tree") or next((r["tree"] for r in records if r.get("tree")), [])
+    tree: list[dict] = bench.get("tree") or next((r["tree"] for r in records if r.get("tree")), [])
     return records, bench.get("summary", {}), tree
 
 

@@ -218,8 +218,8 @@ def _eye(task: TaskSpec, entry, scene, frames_dir: Path | None, seed: int) -> Ey
     """The run's camera: regions tracked from frames, or rendered alone (oracle)."""
     if task.perception == "oracle":
         return Eye(scene.station, entry.regions, frames_dir)
-    checked = {tuple(step.bindings[r] for r in step.template.check.pair): step.template.check.kind
-               for step in task.steps}
+    checked = {(step.bindings[step.template.check.pair[0]], step.bindings[step.template.check.pair[1]]):
+               step.template.check.kind for step in task.steps}
     names = sorted({region for pair in checked for region in pair})  # only what checks look at
     pairs = tuple(sorted(pair for pair, kind in checked.items() if kind == "hierarchy"))
     tracking = RegionTracking(scene.station, entry.regions, names, entry.deformable,

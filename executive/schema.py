@@ -17,7 +17,7 @@ import sys
 from executive import loader
 from executive.loader import Keys
 from executive.registry import ALGORITHM_PARAMS, NODE_TYPES
-from executive.specs import OP_FORMAT, TASK_FORMAT
+from executive.specs import OP_FORMAT, TASK_FORMAT, ParamSpec
 from perception.hierarchy import Relation
 from sims.scenes import SCENES
 from trees import SCHEMAS_DIRECTORY
@@ -55,13 +55,13 @@ def task_schema(templates=None) -> dict:
     regions = {region for scene in SCENES.values() for region in scene.regions}
     skills = {skill for scene in SCENES.values() for skill in scene.skill_names}
     roles = sorted({role for template in templates.values() for role in template.roles})
-    param_specs = {}
+    param_specs: dict[str, ParamSpec] = {}
     for template in sorted(templates.values(), key=lambda t: t.number):
         for name, spec in template.params.items():
             param_specs.setdefault(name, spec)
     params = {}
     for name, spec in param_specs.items():
-        number = {"type": "integer" if spec.integer else "number"}
+        number: dict[str, object] = {"type": "integer" if spec.integer else "number"}
         if spec.minimum is not None:
             number["minimum"] = spec.minimum
         if spec.maximum is not None:
@@ -114,18 +114,20 @@ def task_schema(templates=None) -> dict:
 
 def op_schema() -> dict:
     all_params = sorted({name for names in ALGORITHM_PARAMS.values() for name in names})
-    node = {"type": "object", "minProperties": 1, "maxProperties": 1, "properties": {}, "additionalProperties": False}
+    node_properties: dict[str, dict] = {}
+    node = {"type": "object", "minProperties": 1, "maxProperties": 1, "properties": node_properties,
+            "additionalProperties": False}
     for name, node_type in NODE_TYPES.items():
         if node_type.children == "many":
             body = {"type": "array", "items": {"$ref": "#/definitions/node"}, "minItems": 1}
         else:
-            ports = {port: {} for port in node_type.ports}
+            ports: dict[str, dict] = {port: {} for port in node_type.ports}
             if node_type.children == "one":
                 ports["child"] = {"$ref": "#/definitions/node"}
             body = {"type": ["object", "null"], "properties": ports, "additionalProperties": False}
             if node_type.children == "one":
                 body["required"] = ["child"]
-        node["properties"][name] = body | {"description": node_type.summary}
+        node_properties[name] = body | {"description": node_type.summary}
     param_spec = _object(loader.PARAM_SPEC_KEYS, {
         "default": {"oneOf": [{"type": "number"}, {"type": "array", "items": {"type": "number"}}]},
         "description": {"type": "string"}, "min": {"type": "number"}, "max": {"type": "number"},

@@ -35,7 +35,7 @@ RESTING_TRACKER = replace(EXECUTIVE_TRACKER, translation_sigma_m=(0.0001, 0.0001
 
 def _translated(image: np.ndarray, shift_px: np.ndarray) -> np.ndarray:
     """The image (mask or colours) moved by (dx, dy) pixels, emptiness filling in behind."""
-    matrix = np.float32([[1, 0, shift_px[0]], [0, 1, shift_px[1]]])
+    matrix = np.array([[1, 0, shift_px[0]], [0, 1, shift_px[1]]], np.float32)
     height, width = image.shape[:2]
     return cv2.warpAffine(image, matrix, (width, height), flags=cv2.INTER_NEAREST)
 
@@ -108,7 +108,7 @@ class RegionTracking:
         self.station = station
         self.regions = {name: regions[name] for name in names}
         camera = station.spec.camera.pinhole()
-        self.followers: dict[str, object] = {}
+        self.followers: dict[str, PlanarTracker | DeformableRegion] = {}
         self._tool_poses = self._hand_poses()
         for name, (obj, links) in self.regions.items():
             template = station.template(obj, links)
@@ -146,13 +146,13 @@ class RegionTracking:
         """
         hands = self._hand_poses()
         before = {name: self.view(name).mask for name in self.followers}
-        planar = [name for name, f in self.followers.items() if not isinstance(f, DeformableRegion)]
-        for name in planar:
+        planar = {name: f for name, f in self.followers.items() if isinstance(f, PlanarTracker)}
+        for name, tracker in planar.items():
             obj = self.regions[name][0]
             motion = None
             if obj in hands and obj in self._tool_poses:
                 motion = hands[obj] @ np.linalg.inv(self._tool_poses[obj])
-            self.followers[name].step(image, motion, hidden.get(name))
+            tracker.step(image, motion, hidden.get(name))
         in_hand = [name for name in planar if self.regions[name][0] in hands]
         for name, follower in self.followers.items():
             if isinstance(follower, DeformableRegion):

@@ -216,7 +216,7 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
 
     gain_a, gain_b = _light_gains(image, view_a, view_b, params)
 
-    overlap_crop = cv2.compare(overlap[crop].view(np.uint8), 0, cv2.CMP_GT)
+    overlap_crop = cv2.compare(overlap[crop].view(np.uint8), 0, cv2.CMP_GT)  # type: ignore[call-overload]
     usable = _erode(overlap_crop, margin)
     low_a, high_a = _colour_range(view_a.appearance[crop], margin, gain_a)
     low_b, high_b = _colour_range(view_b.appearance[crop], margin, gain_b)
@@ -229,7 +229,7 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
 
     labels = np.zeros(usable.shape, np.uint8)
     for label, mask in masks.items():
-        cv2.bitwise_or(labels, cv2.bitwise_and(mask, int(label)), dst=labels)
+        cv2.bitwise_or(labels, cv2.bitwise_and(mask, int(label)), dst=labels)  # type: ignore[call-overload]
     count = {label: cv2.countNonZero(mask) for label, mask in masks.items()}
     usable_px = overlap_px - count[PixelLabel.BOUNDARY]
     relation, conclusive = _decide(usable_px, count[PixelLabel.VOTE_A], count[PixelLabel.VOTE_B],
@@ -239,7 +239,7 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
         votes_a_px=count[PixelLabel.VOTE_A], votes_b_px=count[PixelLabel.VOTE_B],
         ignored_px={label.name.lower(): count[label] for label in _IGNORED_LABELS},
         conclusive=conclusive,
-        gain_a=tuple(float(g) for g in gain_a), gain_b=tuple(float(g) for g in gain_b),
+        gain_a=_rgb(gain_a), gain_b=_rgb(gain_b),
         labels=labels, origin_yx=(int(y0), int(x0)))
 
 
@@ -252,9 +252,10 @@ def _classify(overlap: np.ndarray, usable: np.ndarray, distance_a: np.ndarray,
 
     Distances are saturated at 255; the parameter checks keep every comparison here exact.
     """
-    contrasted = cv2.compare(contrast, params.min_template_contrast, cv2.CMP_GE)
+    # OpenCV's stubs take no scalar operand, OpenCV does
+    contrasted = cv2.compare(contrast, params.min_template_contrast, cv2.CMP_GE)  # type: ignore[call-overload]
     nearest = cv2.min(distance_a, distance_b)
-    matched = cv2.compare(nearest, params.match_tolerance, cv2.CMP_LE)
+    matched = cv2.compare(nearest, params.match_tolerance, cv2.CMP_LE)  # type: ignore[call-overload]
     candidate = cv2.bitwise_and(cv2.bitwise_and(usable, contrasted), matched)
     margin = int(params.vote_margin)
     raw_a = cv2.bitwise_and(candidate, cv2.compare(distance_b, cv2.add(distance_a, margin),
@@ -295,6 +296,10 @@ def _decide(usable_px: int, votes_a: int, votes_b: int, raw_a: int, raw_b: int,
     if raw_a == raw_b == 0:
         return Relation.INDEPENDENT, False
     return (Relation.ONE_WAY_UP if raw_a >= raw_b else Relation.ONE_WAY_DOWN), False
+
+
+def _rgb(gain: np.ndarray) -> tuple[float, float, float]:
+    return float(gain[0]), float(gain[1]), float(gain[2])
 
 
 def _no_overlap_result() -> HierarchyResult:

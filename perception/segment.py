@@ -83,7 +83,8 @@ def segment_deformable(image: np.ndarray, prior_mask: np.ndarray,
         labels[[0, -1], :] = cv2.GC_BGD
     background, foreground = np.zeros((1, 65), np.float64), np.zeros((1, 65), np.float64)
     crop = np.ascontiguousarray(image[top:bottom, left:right, ::-1])  # grabCut models BGR or RGB alike
-    cv2.grabCut(crop, labels, None, background, foreground, params.iterations, cv2.GC_INIT_WITH_MASK)
+    cv2.grabCut(crop, labels, None, background, foreground, params.iterations,  # type: ignore[call-overload]
+                cv2.GC_INIT_WITH_MASK)
     cut = (labels == cv2.GC_FGD) | (labels == cv2.GC_PR_FGD)
     if colours is not None:
         cut &= near_colours(image[top:bottom, left:right], colours, params.colour_tolerance)

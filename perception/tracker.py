@@ -243,7 +243,9 @@ class PlanarTracker:
             + object_to_camera[:, None, :3, 3]
         return _pixels_of_camera_points(self.camera, in_camera)
 
-    def _likelihood(self, image: np.ndarray, poses: np.ndarray, hidden: np.ndarray | None) -> np.ndarray:
+    def _likelihood(self, image: np.ndarray, poses: np.ndarray,
+                    hidden: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+        """Each pose's E (Eq. 6), and whether enough of its boundary was in sight to judge it."""
         params = self.params
         height, width = image.shape[:2]
         grey = cv2.cvtColor(image, cv2.COLOR_RGB2GRAY)

@@ -96,7 +96,8 @@ def render_alone(client_id: int, camera: CameraSpec, body_id: int, light: Light 
     too, so a link's region includes what its own body covers of it; None: the whole body.
     What is hidden gets a transparent colour, restored after, so physics is untouched.
     """
-    hidden, colours = [], {}
+    hidden: list[tuple[int, int, tuple]] = []
+    colours: dict[tuple[int, int], tuple] = {}
     for index in range(pybullet.getNumBodies(physicsClientId=client_id)):
         each_id = pybullet.getBodyUniqueId(index, physicsClientId=client_id)
         for shape in pybullet.getVisualShapeData(each_id, physicsClientId=client_id):
@@ -114,6 +115,7 @@ def render_alone(client_id: int, camera: CameraSpec, body_id: int, light: Light 
     finally:
         for each_id, link, rgba in hidden:
             pybullet.changeVisualShape(each_id, link, rgbaColor=rgba, physicsClientId=client_id)
+    assert frame.body_id is not None and frame.link_index is not None  # render() segments
     mask = frame.body_id == body_id
     if links is not None:
         mask &= np.isin(frame.link_index, links)

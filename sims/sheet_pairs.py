@@ -155,6 +155,7 @@ class SheetPairRenderer:
         if perturbations.occluder and overlap.any():
             self._add_occluder(rng, overlap)
         frame = render(self._client, self.camera)
+        assert frame.body_id is not None  # render() segments
         truth = true_relation(frame.body_id, body_a, view_a.mask, body_b, view_b.mask)
 
         image = frame.rgb
@@ -278,9 +279,8 @@ def _texture_image(rng: np.random.Generator, colour: np.ndarray, kind: str, size
             texture[top:top + int(rng.integers(2, 5)), left:left + int(rng.integers(2, 7))] = ink
         return texture
     if kind == "photo":
-        field = cv2.GaussianBlur(rng.normal(0.0, 1.0, (size_px, size_px, 3)), (0, 0), sigmaX=6.0)
-        field /= max(np.abs(field).max(), 1e-9)
-        return np.clip(colour + 0.3 * field, 0.0, 1.0)
+        field = np.asarray(cv2.GaussianBlur(rng.normal(0.0, 1.0, (size_px, size_px, 3)), (0, 0), sigmaX=6.0))
+        return np.clip(colour + 0.3 * field / max(float(np.abs(field).max()), 1e-9), 0.0, 1.0)
     raise ValueError(f"unknown texture {kind!r}; valid: {', '.join(TEXTURES)}")
 
 

@@ -241,7 +241,10 @@ class Station:
         """The occlusion relation the renderer shows (None: a third body hides the overlap);
         ``links_*`` make an object's region those links only, as in ``template``; ``templates``:
         both objects' templates when the caller has rendered them already."""
+        self._truth(f"true_relation({name_a!r}, {name_b!r})")
         frame = frame if frame is not None else self.render()
+        if frame.body_id is None:
+            raise GroundTruthRead("true_relation needs a segmented frame, and frames taken sealed have none")
         view_a, view_b = templates or (self.template(name_a, links_a), self.template(name_b, links_b))
         mask_a, mask_b = view_a.mask, view_b.mask
         return true_relation(frame.body_id, self.body(name_a), mask_a, self.body(name_b), mask_b,

@@ -91,6 +91,7 @@ def solve_ik(arm: ArmKinematics, target_tool_to_world: pin.SE3, q_start_rad: np.
             best = solution
         if _converged(solution, options):
             return solution
+    assert best is not None, "at least one start is always tried"
     raise IKError(best, target_tool_to_world)
 
 

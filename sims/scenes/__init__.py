@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -21,7 +22,7 @@ class SceneEntry:
     name: str
     description: str
     sample_params: Callable[[np.random.Generator], object]
-    build: Callable[..., object]
+    build: Callable[..., Any]  # the scene: a station, skills and its ground truth
     skill_names: tuple[str, ...]
     objects: tuple[str, ...]
     first_skill: tuple[str, object]  # the scene's operation and its default Θ, for demos and benches

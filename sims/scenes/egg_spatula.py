@@ -15,6 +15,7 @@ bevel — all drawn per seed. An egg half on the blade tips off as it is lifted.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -36,6 +37,7 @@ from sims.scenes.holding import TOOL_DOWN, put_in_hand, tool_pose_for
 from sims.station import PhysicsSpec, Station, StationSpec, transform
 from skills.contract import SkillContract, ThetaSpec
 from skills.motion import CartesianPath, SkillSequence, Waypoint
+from skills.skill import Skill
 
 PAN_CENTRE_WORLD = np.array([0.28, 0.05, 0.0])
 DISH_CENTRE_WORLD = np.array([0.24, -0.26, 0.0])
@@ -149,8 +151,9 @@ class EggSpatulaScene:
     def skill(self, name: str, theta=None):
         """The named skill with policy parameter Θ (its meaning is per skill, see each); a Θ of
         several entries gives the skill's arguments in order; None, the skill's defaults."""
-        factories = {"scoop": self.scoop, "lift": self.lift, "place_on_dish": self.place_on_dish,
-                     "withdraw": self.withdraw, "shake_pan": self.shake_pan}
+        factories: dict[str, Callable[..., Skill]] = {
+            "scoop": self.scoop, "lift": self.lift, "place_on_dish": self.place_on_dish, "withdraw": self.withdraw,
+            "shake_pan": self.shake_pan}
         arguments = () if theta is None else tuple(float(entry) for entry in np.atleast_1d(theta))
         return factories[name](*arguments)
 
@@ -265,4 +268,4 @@ class EggSpatulaScene:
         station = self.station
         position = station.pose("egg")[0]
         inside = np.linalg.norm(position[:2] - DISH_CENTRE_WORLD[:2]) < DishSpec().radius_m
-        return station.in_contact("egg", "dish") and not station.in_contact("egg", "spatula") and inside
+        return bool(station.in_contact("egg", "dish") and not station.in_contact("egg", "spatula") and inside)

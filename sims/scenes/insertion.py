@@ -103,6 +103,11 @@ def _sheet_at_entry() -> np.ndarray:
 class InsertionScene:
     """Shared by FileFolderScene and SleeveCardScene; Θ is the bend angle [deg]."""
 
+    moving: str  # the subclasses name their objects and colour
+    still: str
+    moving_is_container: bool
+    sheet_rgba: tuple[float, float, float, float]
+
     skill_names = ("insert",)
 
     @classmethod
@@ -111,9 +116,6 @@ class InsertionScene:
             "insert", f"bend the wrist and slide the {cls.moving} in", cls.moving,
             ThetaSpec((1,), "the wrist's bend about x (positive: leading edge up)", "deg", -20.0, 10.0),
             held_before=cls.moving, held_after=cls.moving)}
-    moving: str
-    still: str
-    moving_is_container: bool
 
     def __init__(self, params: InsertionParams, gui: bool = False) -> None:
         self.params = params

@@ -11,6 +11,7 @@ force limit and drops back, so the retry squeezes harder first (the recovery ``r
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -24,6 +25,7 @@ from sims.station import PhysicsSpec, Station, StationSpec, transform
 from skills.contract import SkillContract, ThetaSpec
 from skills.motion import CartesianPath, Grasp, Hold, Release, SkillSequence, Waypoint
 from skills.primitives import slide
+from skills.skill import Skill
 
 POT_NOMINAL_WORLD = np.array([0.30, 0.0, 0.0])
 POT_RADIUS_M = 0.09
@@ -99,8 +101,8 @@ class LidPanScene:
 
     def skill(self, name: str, theta=None):
         """The named skill with policy parameter Θ; None, the skill's defaults."""
-        factories = {"place_lid": self.place_lid, "take_lid_off": self.take_lid_off,
-                     "grip_harder": self.grip_harder}
+        factories: dict[str, Callable[..., Skill]] = {
+            "place_lid": self.place_lid, "take_lid_off": self.take_lid_off, "grip_harder": self.grip_harder}
         return factories[name]() if theta is None else factories[name](np.asarray(theta, float))
 
     def _take_hold(self, period: float) -> list:
@@ -168,9 +170,9 @@ class LidPanScene:
         position, orientation = self.station.pose("lid")
         tilt = np.arccos(np.clip(np.array(pybullet.getMatrixFromQuaternion(orientation))[8], -1, 1))
         centred = np.linalg.norm(position[:2] - self.pot_world[:2]) < 0.006
-        return centred and tilt < np.radians(3.0) and self.station.in_contact("lid", "pot")
+        return bool(centred and tilt < np.radians(3.0) and self.station.in_contact("lid", "pot"))
 
     def lid_off(self) -> bool:
         position = self.station.pose("lid")[0]
-        return not self.station.in_contact("lid", "pot") and \
-            np.linalg.norm(position[:2] - self.pot_world[:2]) > POT_RADIUS_M + LID_RADIUS_M
+        return bool(not self.station.in_contact("lid", "pot")
+                    and np.linalg.norm(position[:2] - self.pot_world[:2]) > POT_RADIUS_M + LID_RADIUS_M)
