@@ -108,8 +108,14 @@ def main(argv: list[str] | None = None) -> int:
               f"run without --gui, or under xvfb-run", file=sys.stderr)
         return EXIT_BAD_INPUT
     try:
-        with _quiet_native_output():
-            importlib.import_module("executive.runner")  # imports PyBullet, which prints
+        if _needs_the_simulator(args):
+            try:
+                with _quiet_native_output():
+                    importlib.import_module("executive.runner")  # imports PyBullet, which prints
+            except ImportError as error:
+                print(f"executive {args.command}: the simulator cannot be loaded ({error}); "
+                      f"reinstall with pip install contact-executive", file=sys.stderr)
+                return EXIT_BAD_INPUT
         from executive.log import LogError
         try:
             return _COMMANDS[args.command](args)
@@ -126,6 +132,14 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_BAD_INPUT
     except KeyboardInterrupt as stop:  # outside a run or a bench's trials, which end their own way
         return 128 + int(getattr(stop, "signum", None) or signal.SIGINT)
+
+
+def _needs_the_simulator(args: argparse.Namespace) -> bool:
+    """Whether the command reads tasks or scenes (and so loads PyBullet); reading a run's log,
+    viewing, exporting it or reporting over a bench does not."""
+    if args.command == "export":
+        return args.source.suffix in (".yaml", ".yml")
+    return args.command not in ("inspect", "view", "report")
 
 
 def _ops(args: argparse.Namespace) -> int:

@@ -30,6 +30,7 @@ def test_the_wheel_holds_the_templates_the_tasks_and_the_viewer(wheel):
         sorted(f"trees/ops/{p.name}" for p in (ROOT / "trees" / "ops").glob("*.yaml"))
     assert {f"trees/tasks/{p.name}" for p in (ROOT / "trees" / "tasks").glob("*.yaml")} <= set(names)
     assert "executive/web/view.html" in names and "trees/schemas/task.schema.json" in names
+    assert {f"{package}/py.typed" for package in ("executive", "perception", "skills", "sims", "trees")} <= set(names)
 
 
 def test_the_installed_wheel_runs_a_shipped_task_from_another_folder(wheel, tmp_path):

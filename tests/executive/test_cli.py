@@ -117,3 +117,24 @@ def test_a_closed_pipe_ends_quietly_with_141(tmp_path):
     reader.stdout.close()  # the reader goes away before anything is printed, as `| head -0` would
     _, err = reader.communicate(timeout=60)
     assert reader.returncode == 141 and err == b""
+
+
+def test_a_runs_log_is_read_viewed_and_exported_where_pybullet_cannot_be_imported(tmp_path, lid_run):
+    blocker = tmp_path / "blocked"
+    blocker.mkdir()
+    for module in ("pybullet", "pinocchio"):
+        (blocker / f"{module}.py").write_text(f"raise ImportError('{module} is blocked for this test')\n")
+    env = {**os.environ, "PYTHONPATH": str(blocker)}
+    log = str(lid_run.log_path)
+
+    def blocked(*args):
+        return subprocess.run([sys.executable, "-m", "executive", *args], cwd=tmp_path, capture_output=True,
+                              text=True, timeout=120, env=env)
+    ops = blocked("ops")  # the block bites: what reads tasks needs the simulator, and says so
+    assert ops.returncode == 2 and "the simulator cannot be loaded" in ops.stderr and "Traceback" not in ops.stderr
+    inspected = blocked("inspect", log)
+    assert inspected.returncode == 0 and "cover_pot" in inspected.stdout, inspected.stderr
+    viewed = blocked("view", log, "-o", str(tmp_path / "view.html"))
+    assert viewed.returncode == 0 and (tmp_path / "view.html").stat().st_size > 0, viewed.stderr
+    exported = blocked("export", log, "--format", "btlog", "-o", str(tmp_path / "tree.btlog"))
+    assert exported.returncode == 0 and (tmp_path / "tree.btlog").read_bytes()[:4], exported.stderr
