@@ -48,7 +48,7 @@ def run_trials(backend: str, run: Callable[[Any], dict], jobs: Sequence, workers
 
 # --- local processes -------------------------------------------------------------------------
 
-def _serve(run: Callable[[object], dict], connection: Connection) -> None:
+def _serve(run: Callable[[Any], dict], connection: Connection) -> None:
     """A worker's loop: a job in, its record out, until the parent sends None or goes away."""
     while True:
         try:
@@ -61,7 +61,7 @@ def _serve(run: Callable[[object], dict], connection: Connection) -> None:
 
 
 class _Worker:
-    def __init__(self, run: Callable[[object], dict]) -> None:
+    def __init__(self, run: Callable[[Any], dict]) -> None:
         context = get_context("spawn")
         self.connection, child = context.Pipe()
         self.process = context.Process(target=_serve, args=(run, child), daemon=True)
@@ -86,7 +86,7 @@ class _Worker:
         self.connection.close()
 
 
-def _process_trials(run: Callable[[object], dict], jobs: Sequence, workers: int) -> Iterator[dict]:
+def _process_trials(run: Callable[[Any], dict], jobs: Sequence, workers: int) -> Iterator[dict]:
     pending = list(jobs)[::-1]  # popped from the end: first job first
     pool = [_Worker(run) for _ in range(min(workers, len(pending)))]
     try:
@@ -133,7 +133,7 @@ def _died(exitcode: int | None) -> str:
 
 # --- Ray -------------------------------------------------------------------------------------
 
-def _ray_trials(run: Callable[[object], dict], jobs: Sequence, workers: int,
+def _ray_trials(run: Callable[[Any], dict], jobs: Sequence, workers: int,
                 address: str | None) -> Iterator[dict]:
     try:
         import ray

@@ -155,7 +155,7 @@ def _ops(args: argparse.Namespace) -> int:
 def _skills(args: argparse.Namespace) -> int:
     """What each skill moves, the Θ it takes and its bounds, what it needs in hand, what it recovers."""
     from executive.errors import choices_hint
-    from sims.scenes import SCENES
+    from executive.loader import SCENES  # the loader is the one place that reads the scene registry
     if args.scene is not None and args.scene not in SCENES:
         print(f"{args.scene}:1:1: unknown scene{choices_hint(args.scene, SCENES)}", file=sys.stderr)
         return EXIT_BAD_INPUT

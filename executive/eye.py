@@ -41,6 +41,11 @@ RENDERED_CENTRE_PX = 0.25
 CUT_CENTRE_PX = 1.0
 
 
+def _horizontal_plane(z_m: float) -> Plane:
+    """The plane z = z_m [m, world], δ's contact planes."""
+    return Plane(np.array([0.0, 0.0, z_m]), np.array([0.0, 0.0, 1.0]))
+
+
 @dataclass(frozen=True)
 class Observation:
     """One check's outcome.
@@ -179,7 +184,7 @@ class Eye:
 
     def _pixel_size_m(self, mask: np.ndarray, plane_z_m: float) -> float:
         """How far one pixel at the mask's centroid spans on the plane z = plane_z_m [m]."""
-        plane = Plane(np.array([0.0, 0.0, plane_z_m]), np.array([0.0, 0.0, 1.0]))
+        plane = _horizontal_plane(plane_z_m)
         centre = region_centroid_px(mask)
         step = pixel_to_plane_world(self.pinhole, centre + np.array([1.0, 0.0]), plane)
         return float(np.linalg.norm(step - pixel_to_plane_world(self.pinhole, centre, plane)))
@@ -197,7 +202,7 @@ class Eye:
 
     def mask_centroids_on_plane(self, masks: tuple[np.ndarray, ...], plane_z_m: float) -> np.ndarray:
         """Each mask's centroid on the plane z = plane_z_m (Nx3 [m, world]); all NaN when one is empty."""
-        plane = Plane(np.array([0.0, 0.0, plane_z_m]), np.array([0.0, 0.0, 1.0]))
+        plane = _horizontal_plane(plane_z_m)
         if not all(mask.any() for mask in masks):
             return np.full((len(masks), 3), np.nan)
         return np.array([pixel_to_plane_world(self.pinhole, region_centroid_px(mask), plane) for mask in masks])
@@ -205,7 +210,7 @@ class Eye:
     def _delta(self, view_a: ObjectView, view_b: ObjectView, delta: DeltaSpec) -> tuple[np.ndarray, float | None]:
         if not delta.components:
             return np.zeros(0), None
-        plane = Plane(np.array([0.0, 0.0, delta.plane_z_m]), np.array([0.0, 0.0, 1.0]))
+        plane = _horizontal_plane(delta.plane_z_m)
         goal = np.array([*delta.goal_offset_m, 0.0])
         full = misalignment_m(self.pinhole, plane, view_a.mask, view_b.mask, goal)
         chosen = np.array([full[_AXES[axis]] for axis in delta.components])

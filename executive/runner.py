@@ -26,6 +26,7 @@ from executive.log import LOG_FORMAT, TreeLog
 from executive.policy import accompanied
 from executive.specs import TaskSpec
 from executive.tracking import RegionTracking
+from perception.hierarchy import ObjectView
 from sims.scenes import SCENES
 
 FAULT_CHECK_EVERY_TICKS = 60
@@ -142,7 +143,7 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
                 elif event["event"] == "look":
                     step = steps_by_id[event["step"]]
                     true_looks[step.id] = context.eye.mask_centroids_on_plane(
-                        _templates(entry, scene, event["pair"]), step.delta.plane_z_m)
+                        tuple(view.mask for view in _templates(entry, scene, event["pair"])), step.delta.plane_z_m)
                 elif event["event"] == "attempt":
                     attempts.append(event)
             if options.log_ticks:
@@ -185,10 +186,10 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
                      coverage=visited.coverage if visited is not None else {})
 
 
-def _templates(entry, scene, pair: list[str]) -> tuple[np.ndarray, np.ndarray]:
+def _templates(entry, scene, pair: list[str]) -> tuple[ObjectView, ObjectView]:
     """The pair's regions rendered alone now (ground truth: evaluation only)."""
     (object_a, links_a), (object_b, links_b) = (entry.regions[region] for region in pair)
-    return scene.station.template(object_a, links_a).mask, scene.station.template(object_b, links_b).mask
+    return scene.station.template(object_a, links_a), scene.station.template(object_b, links_b)
 
 
 def _check_truth(event: dict, step, entry, scene, eye: Eye, true_looks: dict[str, np.ndarray]) -> dict:
@@ -199,13 +200,13 @@ def _check_truth(event: dict, step, entry, scene, eye: Eye, true_looks: dict[str
         before = true_looks.get(step.id)
         if before is None:
             return {"relation": None}
-        after = eye.mask_centroids_on_plane(_templates(entry, scene, event["pair"]), step.delta.plane_z_m)
+        after = eye.mask_centroids_on_plane(tuple(view.mask for view in _templates(entry, scene, event["pair"])),
+                                            step.delta.plane_z_m)
         went_with, _, _, lag = accompanied(before, after, step.params["delta0_m"], AccompanyCheck.min_motion_m)
         return {"relation": "accompanied" if went_with else "left_behind",
                 "delta_m": np.nan_to_num(lag, nan=0.0, posinf=0.0, neginf=0.0).tolist()}
     (object_a, links_a), (object_b, links_b) = (entry.regions[region] for region in event["pair"])
-    # Rendered once, for both the true relation and the true δ.
-    templates = (scene.station.template(object_a, links_a), scene.station.template(object_b, links_b))
+    templates = _templates(entry, scene, event["pair"])  # rendered once, for the true relation and the true δ
     relation = scene.station.true_relation(object_a, object_b, links_a=links_a, links_b=links_b, templates=templates)
     truth = {"relation": None if relation is None else relation.value}
     true_delta = eye.delta_m(*templates, step.delta)

@@ -221,7 +221,7 @@ class Station:
         ``links`` restricts the mask to those links (−1: the base). Ground truth: at t = 0 the
         regions the paper assumes given, after that evaluation only."""
         self._truth(f"template({name!r})")
-        return render_alone(self.client_id, self.spec.camera, self.body(name), links=links)
+        return self.oracle_template(name, links)
 
     def oracle_template(self, name: str, links: tuple[int, ...] | None = None) -> ObjectView:
         """``template`` for the oracle ablation (perception: oracle), readable while sealed: a run

@@ -12,6 +12,15 @@ from executive.runner import RunOptions, run_task
 ROOT = Path(__file__).resolve().parents[1]
 
 
+@pytest.fixture
+def short_lid_task(tmp_path) -> Path:
+    """lid_on_pan cut to 600 ticks: long enough to place the lid and check once."""
+    text = (ROOT / "trees" / "tasks" / "lid_on_pan.yaml").read_text().replace("max_ticks: 12000", "max_ticks: 600")
+    path = tmp_path / "short_lid_on_pan.yaml"
+    path.write_text(text)
+    return path
+
+
 @pytest.fixture(scope="session")
 def lid_run(tmp_path_factory):
     """One real run, with its log and check pictures: lid_on_pan, seed 2 (the pot 1 cm off its

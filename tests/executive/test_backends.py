@@ -10,8 +10,6 @@ import pytest
 from executive.backends import BackendError, run_trials
 from executive.bench import TrialJob, run_trial
 
-ROOT = Path(__file__).resolve().parents[2]
-
 
 @dataclass(frozen=True)
 class SeedJob:
@@ -23,14 +21,6 @@ def square_unless_seed_one(job: SeedJob) -> dict:
     if job.seed == 1:
         os.kill(os.getpid(), signal.SIGKILL)
     return {"seed": job.seed, "value": job.seed ** 2}
-
-
-def _short_task(tmp_path: Path) -> Path:
-    """lid_on_pan cut to 600 ticks: long enough to place the lid and check once."""
-    text = (ROOT / "trees" / "tasks" / "lid_on_pan.yaml").read_text().replace("max_ticks: 12000", "max_ticks: 600")
-    path = tmp_path / "short_lid_on_pan.yaml"
-    path.write_text(text)
-    return path
 
 
 def _records(backend: str, workers: int, task: Path, out_dir: Path) -> list[dict]:
@@ -45,9 +35,9 @@ def _ray_or_skip():
         pytest.skip("Ray is not installed (pip install 'contact-executive[ray]')")
 
 
-def test_records_for_a_seed_are_identical_with_one_worker_two_workers_and_ray(tmp_path):
+def test_records_for_a_seed_are_identical_with_one_worker_two_workers_and_ray(tmp_path, short_lid_task):
     _ray_or_skip()
-    task = _short_task(tmp_path)
+    task = short_lid_task
     one = _records("process", 1, task, tmp_path / "one")
     two = _records("process", 2, task, tmp_path / "two")
     on_ray = _records("ray", 2, task, tmp_path / "ray")

@@ -80,15 +80,8 @@ def test_killed_bench_keeps_every_trial_it_finished(tmp_path):
     assert len(records) >= 2 and all("success" in r and "seed" in r for r in records)
 
 
-def _short_task(tmp_path: Path) -> Path:
-    text = (ROOT / "trees" / "tasks" / "lid_on_pan.yaml").read_text().replace("max_ticks: 12000", "max_ticks: 600")
-    path = tmp_path / "short.yaml"
-    path.write_text(text)
-    return path
-
-
-def _start_bench(tmp_path: Path, trials: int) -> subprocess.Popen:
-    return subprocess.Popen([sys.executable, "-m", "executive", "bench", str(_short_task(tmp_path)),
+def _start_bench(tmp_path: Path, task: Path, trials: int) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, "-m", "executive", "bench", str(task),
                              "--trials", str(trials), "--workers", "1", "--json", "--out", str(tmp_path / "out")],
                             cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             start_new_session=True)
@@ -119,9 +112,9 @@ def _running(pid: int) -> bool:
 
 
 @pytest.mark.parametrize("sent, to_group, code", [(signal.SIGTERM, False, 143), (signal.SIGINT, True, 130)])
-def test_interrupted_bench_summarises_the_trials_it_finished(tmp_path, sent, to_group, code):
+def test_interrupted_bench_summarises_the_trials_it_finished(tmp_path, short_lid_task, sent, to_group, code):
     """SIGTERM to the bench (a scheduler), or SIGINT to its process group (Ctrl-C in a terminal)."""
-    process = _start_bench(tmp_path, trials=6)
+    process = _start_bench(tmp_path, short_lid_task, trials=6)
     try:
         _wait_for(lambda: _finished_trials(tmp_path) >= 1)
         workers = _workers(process.pid)
@@ -144,8 +137,8 @@ def test_interrupted_bench_summarises_the_trials_it_finished(tmp_path, sent, to_
     assert workers and not any(_running(worker) for worker in workers)  # no worker left running
 
 
-def test_bench_exits_1_when_a_worker_dies_and_still_runs_the_other_trials(tmp_path):
-    process = _start_bench(tmp_path, trials=2)
+def test_bench_exits_1_when_a_worker_dies_and_still_runs_the_other_trials(tmp_path, short_lid_task):
+    process = _start_bench(tmp_path, short_lid_task, trials=2)
     try:
         _wait_for(lambda: bool(_workers(process.pid)))
         os.kill(_workers(process.pid)[0], signal.SIGKILL)  # as the out-of-memory killer would
