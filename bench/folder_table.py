@@ -18,27 +18,34 @@ from pathlib import Path
 
 import numpy as np
 
+from executive.loader import read_scene
+from executive.worlds import build_world
 from perception.hierarchy import Relation
-from sims.scenes.insertion import FileFolderScene, sample_individual, sample_params
 from skills.motion import run_to_end
+from skills.scene import draw_all
 
 ANGLES_DEG = tuple(range(-15, 4))
 STATE_LETTER = {Relation.ONE_WAY_UP: "u", Relation.MUTUAL: "s", Relation.ONE_WAY_DOWN: "d",
                 Relation.INDEPENDENT: "i", None: "?"}
 
 
-def folder_individual(index: int):
-    return sample_individual(np.random.default_rng(1000 + index))
+FOLDER_DRAWS = ("edge_offset", "gap", "twist")  # what makes a folder individual; the grip jitter is per trial
+
+
+def folder_individual(index: int) -> dict:
+    """Folder ``index``'s skew: the scene's folder draws from seed 1000 + index."""
+    draws = draw_all(read_scene("file_folder").draws, np.random.default_rng(1000 + index))
+    return {name: draws[name] for name in FOLDER_DRAWS}
 
 
 def insert_once(job: tuple[int, int]) -> str:
     index, angle = job
-    scene = FileFolderScene(sample_params(np.random.default_rng(100 + angle), folder_individual(index)))
+    world, evaluation, _ = build_world(read_scene("file_folder"), 100 + angle, folder_individual(index))
     try:
-        run_to_end(scene.insert(float(angle)), scene.station.step_control, 2000)
-        return STATE_LETTER[scene.station.true_relation("file", "folder")]
+        run_to_end(world.skill("insert", float(angle)), world.step_control, 2000)
+        return STATE_LETTER[evaluation.true_relation("file", "folder")]
     finally:
-        scene.station.close()
+        evaluation.close()
 
 
 def markdown(rows: dict[int, str]) -> str:
@@ -53,8 +60,8 @@ def markdown(rows: dict[int, str]) -> str:
         folder = folder_individual(index)
         inside = [a for a, state in zip(ANGLES_DEG, row) if state == "s"]
         window = f"{min(inside):+d} … {max(inside):+d}" if inside else "none"
-        lines.append(f"| {index + 1} | {folder.gap_m * 1e3:.1f} | {folder.edge_offset_m * 1e3:+.1f} | "
-                     f"{folder.twist_deg:+.1f} | " + " | ".join(row) + f" | {window} |")
+        lines.append(f"| {index + 1} | {folder['gap'] * 1e3:.1f} | {folder['edge_offset'] * 1e3:+.1f} | "
+                     f"{folder['twist']:+.1f} | " + " | ".join(row) + f" | {window} |")
     return "\n".join(lines) + "\n"
 
 

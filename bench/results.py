@@ -29,7 +29,6 @@ import plots  # noqa: E402
 from executive.bench import TrialJob, run_trial  # noqa: E402
 from executive.loader import PERCEPTION_MODES, load_task  # noqa: E402
 from executive.runner import RunOptions, run_task  # noqa: E402
-from sims.scenes.insertion import sample_params as sample_insertion  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 FOLDER_TASK = ROOT / "trees" / "tasks" / "file_into_folder.yaml"
@@ -37,16 +36,16 @@ EGG_TASK = ROOT / "trees" / "tasks" / "serve_egg.yaml"
 FIGURES = ROOT / "docs" / "img" / "results"
 
 
-def folder_params(folder: int, trial: int):
-    """Experiment 1's set-up: folder individual ``folder`` kept, the trial's grip jitter drawn."""
-    return sample_insertion(np.random.default_rng(10_000 + 100 * folder + trial),
-                            folder_table.folder_individual(folder))
+def folder_seed(folder: int, trial: int) -> int:
+    """Experiment 1's set-up: folder individual ``folder`` kept (fixed draws), the trial's grip
+    jitter drawn from this seed."""
+    return 10_000 + 100 * folder + trial
 
 
 def folder_trial(job: tuple[int, int, str]) -> dict:
     folder, trial, perception = job
-    record = run_trial(TrialJob(str(FOLDER_TASK), trial, True, "runs/results/folder", perception,
-                                scene_params=folder_params(folder, trial)))
+    record = run_trial(TrialJob(str(FOLDER_TASK), folder_seed(folder, trial), True, "runs/results/folder", perception,
+                                fixed_draws=folder_table.folder_individual(folder)))
     return {"folder": folder, "trial": trial, "success": record["success"],
             "motions": sum(record["attempts"].values()), "attempts": record["attempts"],
             "attempt_log": record["attempt_log"],
@@ -59,8 +58,8 @@ def pictured_run(folder: int, trial: int, perception: str) -> list[Path]:
     for old in out_dir.glob("frames/*.png"):
         old.unlink()
     result = run_task(replace(load_task(FOLDER_TASK), perception=perception),
-                      RunOptions(seed=trial, out_dir=out_dir, save_frames=True,
-                                                         log_ticks=False, scene_params=folder_params(folder, trial)))
+                      RunOptions(seed=folder_seed(folder, trial), out_dir=out_dir, save_frames=True,
+                                 log_ticks=False, fixed_draws=folder_table.folder_individual(folder)))
     (out_dir / "tree.jsonl").unlink(missing_ok=True)  # the pictures are what the page shows
     return sorted(result.frames_dir.glob("*.png")) if result.frames_dir else []
 

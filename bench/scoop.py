@@ -11,14 +11,15 @@ Success (ground truth): after scoop and lift the egg touches the spatula, not th
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import json
 from multiprocessing import Pool
 
 import numpy as np
 
-from sims.scenes.egg_spatula import EggSpatulaScene, sample_params
+from executive.loader import read_scene
+from executive.worlds import build_world
 from skills.motion import run_to_end
+from skills.scene import draw_all
 
 DEFAULT_STANDOFF_M = 0.0
 CORRECTED_STANDOFFS_M = (-0.03, -0.06, -0.09)
@@ -26,28 +27,27 @@ CORRECTED_STANDOFFS_M = (-0.03, -0.06, -0.09)
 
 def scoop_and_lift(job: tuple[int, float, bool]) -> bool:
     seed, standoff_m, recentre = job
-    params = sample_params(np.random.default_rng(seed))
-    if recentre:
-        params = dataclasses.replace(params, egg_offset_m=(0.0, 0.0))
-    scene = EggSpatulaScene(params)
+    centred = {"egg_offset": [0.0, 0.0]} if recentre else None
+    world, evaluation, _ = build_world(read_scene("egg_spatula"), seed, centred)
     try:
-        for skill in (scene.scoop(standoff_m), scene.lift(0.08)):
-            run_to_end(skill, scene.station.step_control, 3000)
-        return scene.egg_on_spatula()
+        for skill in (world.skill("scoop", standoff_m), world.skill("lift", 0.08)):
+            run_to_end(skill, world.step_control, 3000)
+        return evaluation.ground_truth()["egg_on_spatula"]
     finally:
-        scene.station.close()
+        evaluation.close()
 
 
 def drivers(seeds: list[int], outcomes: list[bool]) -> dict:
     """Each drawn parameter's mean over successes and failures, and its correlation with success."""
     rows = []
+    scene = read_scene("egg_spatula")
     for seed in seeds:
-        params = sample_params(np.random.default_rng(seed))
-        rows.append({"pan_friction": params.pan_friction, "blade_friction": params.blade_friction,
-                     "friction_ratio_pan_over_blade": params.pan_friction / params.blade_friction,
-                     "egg_ahead_m": params.egg_offset_m[0], "egg_radius_m": params.egg.radius_m,
-                     "egg_bevel_m": params.egg.bevel_m, "egg_mass_kg": params.egg.mass_kg,
-                     "grip_offset_m": params.grip_offset_m})
+        draws = draw_all(scene.draws, np.random.default_rng(seed))
+        rows.append({"pan_friction": draws["pan_friction"], "blade_friction": draws["blade_friction"],
+                     "friction_ratio_pan_over_blade": draws["pan_friction"] / draws["blade_friction"],
+                     "egg_ahead_m": draws["egg_offset"][0], "egg_radius_m": draws["egg_radius"],
+                     "egg_bevel_m": draws["egg_bevel"], "egg_mass_kg": draws["egg_mass"],
+                     "grip_offset_m": draws["grip_offset"]})
     success = np.array(outcomes, float)
     table = {}
     for key in rows[0]:

@@ -15,17 +15,21 @@ import time
 
 import numpy as np
 
-from sims.scenes import SCENES
+from executive.loader import read_scene
+from executive.worlds import build_world
 from skills.skill import SkillStatus
+from trees import shipped_scenes
+
+FIRST_SKILLS = {"egg_spatula": ("scoop", 0.0), "file_folder": ("insert", -6.0), "sleeve_card": ("insert", -6.0),
+                "lid_on_pan": ("place_lid", (0.0, 0.0)), "lid_off_pan": ("take_lid_off", (0.0, 0.0))}
 
 
 def real_time_factor(name: str, seed: int, seconds: float) -> tuple[float, float]:
-    entry = SCENES[name]
-    scene = entry.build(entry.sample_params(np.random.default_rng(seed)))
-    station = scene.station
+    world, evaluation, _ = build_world(read_scene(name), seed)
+    station = world.station
     try:
-        skill_name, theta = entry.first_skill
-        skill = scene.skill(skill_name, theta)
+        skill_name, theta = FIRST_SKILLS[name]
+        skill = world.skill(skill_name, theta)
         skill.start()
         running = True
         steps = round(seconds / station.control_period_s)
@@ -43,7 +47,7 @@ def real_time_factor(name: str, seed: int, seconds: float) -> tuple[float, float
             renders.append(time.perf_counter() - began)
         return (station.time_s - start_s) / wall, float(np.median(renders))
     finally:
-        station.close()
+        evaluation.close()
 
 
 def main() -> None:
@@ -52,7 +56,7 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args()
     results = {}
-    for name in sorted(SCENES):
+    for name in sorted(shipped_scenes()):
         factor, render_s = real_time_factor(name, args.seed, args.seconds)
         results[name] = {"real_time_factor": round(factor, 2), "render_320x240_ms": round(render_s * 1e3, 1)}
         print(f"{name}: {results[name]}")

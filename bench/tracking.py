@@ -33,10 +33,11 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from opencv_trackers import available_trackers, bbox, box_iou, run_tracker  # noqa: E402  (a sibling)
 
 from executive.eye import CHECK_HIERARCHY, PERCEPTION_PERIOD_S  # noqa: E402
+from executive.loader import read_scene  # noqa: E402
 from executive.tracking import RESTING_TRACKER, DeformableRegion, carrier_shift_px  # noqa: E402
+from executive.worlds import build_world  # noqa: E402
 from perception.hierarchy import estimate_hierarchy  # noqa: E402
 from perception.tracker import PlanarTracker, TrackerParams  # noqa: E402
-from sims.scenes import SCENES  # noqa: E402
 from skills.skill import SkillStatus  # noqa: E402
 
 FRAME_EVERY_S = PERCEPTION_PERIOD_S  # the executive's rate; the motion model's odds are per frame
@@ -49,9 +50,9 @@ SEQUENCES = {  # name: (scene, skill, Θ, tracked object, links, its partner in 
 
 def record(name: str, seed: int) -> dict:
     scene_name, skill_name, theta, obj, links, partner = SEQUENCES[name]
-    entry = SCENES[scene_name]
-    scene = entry.build(entry.sample_params(np.random.default_rng(seed)))
-    station = scene.station
+    scene = read_scene(scene_name)
+    world, evaluation, _ = build_world(scene, seed)
+    station = world.station
     arm = next(a for a in station.arms.values() if a.held_object() == obj)
     partner_arm = next((a for a in station.arms.values() if a.held_object() == partner), None)
     every = max(1, round(FRAME_EVERY_S / station.control_period_s))
@@ -72,7 +73,7 @@ def record(name: str, seed: int) -> dict:
         pose = station.transform_object_to_world(obj)
         partner_first = station.template(partner)
         partner_pose = station.transform_object_to_world(partner)
-        skills = [scene.skill(skill_name, theta)] + ([scene.skill("lift", 0.08)] if skill_name == "scoop" else [])
+        skills = [world.skill(skill_name, theta)] + ([world.skill("lift", 0.08)] if skill_name == "scoop" else [])
         for skill in skills:
             skill.start()
             for step in range(1, 5000):
@@ -84,9 +85,9 @@ def record(name: str, seed: int) -> dict:
         return {"frames": frames, "truths": truths, "tools": tools, "first": first, "pose": pose,
                 "camera": station.spec.camera.pinhole(), "partner_first": partner_first,
                 "partner_pose": partner_pose, "partner_tools": partner_tools,
-                "partner_deformable": partner in entry.deformable}
+                "partner_deformable": partner in scene.deformable}
     finally:
-        station.close()
+        evaluation.close()
 
 
 def ours(sequence: dict, params: TrackerParams, seed: int) -> dict:

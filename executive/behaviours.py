@@ -63,9 +63,9 @@ class SkillAction(py_trees.behaviour.Behaviour):
 
     def initialise(self) -> None:
         if self.takes_theta:
-            self.skill = self.context.scene.skill(self.skill_name, theta_argument(np.atleast_1d(self.blackboard.theta)))
+            self.skill = self.context.world.skill(self.skill_name, theta_argument(np.atleast_1d(self.blackboard.theta)))
         else:
-            self.skill = self.context.scene.skill(self.skill_name)
+            self.skill = self.context.world.skill(self.skill_name)
         self.skill.start()
 
     def update(self) -> Status:

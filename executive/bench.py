@@ -48,7 +48,7 @@ class BenchOptions:
 
 @dataclass(frozen=True)
 class TrialJob:
-    """One trial, as sent to a worker. perception: None keeps the task's; scene_params: the
+    """One trial, as sent to a worker. perception: None keeps the task's; fixed_draws: the
     scene's parameters instead of drawing them from the seed; keep_logs: keep its log and
     pictures in out_dir/seed<N>/."""
 
@@ -58,7 +58,7 @@ class TrialJob:
     out_dir: str = "runs/bench"
     perception: str | None = None
     keep_logs: bool = False
-    scene_params: object | None = None
+    fixed_draws: dict | None = None
 
 
 def run_trial(job: TrialJob) -> dict:
@@ -71,7 +71,7 @@ def run_trial(job: TrialJob) -> dict:
             task = replace(task, perception=job.perception)
         result = run_task(task, RunOptions(seed=seed, out_dir=Path(job.out_dir) / f"seed{seed}", recovery=job.recovery,
                                            save_frames=job.keep_logs, log_ticks=job.keep_logs,
-                                           scene_params=job.scene_params))
+                                           fixed_draws=job.fixed_draws))
     except Exception as error:  # a crash is a failed trial with its reason, not a lost one
         record = crash_record(seed, f"{type(error).__name__}: {error}")
         record["where"] = traceback.format_exc(limit=-1).strip().splitlines()[-2:]

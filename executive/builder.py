@@ -77,8 +77,8 @@ def build_tree(task: TaskSpec, context: RunContext) -> py_trees.behaviour.Behavi
 
 def task_structure(task: TaskSpec) -> list[dict]:
     """The tree a task builds, as ``structure`` lists it, without a world: nodes only read the
-    scene and the camera when they tick."""
-    nodes, _ = structure(build_tree(task, RunContext(scene=None, eye=None)))  # type: ignore[arg-type]
+    world and the camera when they tick."""
+    nodes, _ = structure(build_tree(task, RunContext(world=None, eye=None)))  # type: ignore[arg-type]
     return nodes
 
 

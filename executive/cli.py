@@ -11,7 +11,6 @@ closed the pipe.
 from __future__ import annotations
 
 import argparse
-import importlib
 import json
 import os
 import signal
@@ -57,6 +56,8 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--gui", action="store_true", help="open the PyBullet window")
     run.add_argument("--out", type=Path, default=None, help="output folder (default runs/<task>-seed<N>)")
     run.add_argument("--no-recovery", action="store_true", help="one attempt per operation (open loop)")
+    run.add_argument("--world", default="pybullet", metavar="NAME",
+                     help="the world backend (contact_executive.worlds entry points; default pybullet)")
     run.add_argument("--perception", choices=("tracked", "oracle"), default=None,
                      help="regions tracked from frames, or rendered alone (default: the task's, else tracked)")
     validate = commands.add_parser("validate", help="check task files without running them")
@@ -75,8 +76,9 @@ def _parser() -> argparse.ArgumentParser:
     export.add_argument("-o", "--output", type=Path, default=None, metavar="FILE",
                         help="where to write it (default: btlog beside the log as tree.btlog; xml to stdout)")
     commands.add_parser("ops", help="list the eight operation templates")
-    skills = commands.add_parser("skills", help="each scene's skills with their contracts")
-    skills.add_argument("scene", nargs="?", default=None, help="one scene (default: all)")
+    skills = commands.add_parser("skills", help="the skill library, or a scene's skills with their contracts")
+    skills.add_argument("scene", nargs="?", default=None,
+                        help="a shipped scene's name or a scene file (default: the library)")
     bench = commands.add_parser("bench", help="many seeded trials: success rates, attempts, agreement")
     bench.add_argument("task", type=Path, metavar="TASK.yaml")
     bench.add_argument("--trials", type=int, required=True)
@@ -110,8 +112,9 @@ def main(argv: list[str] | None = None) -> int:
     try:
         if _needs_the_simulator(args):
             try:
+                from executive.worlds import load_world
                 with _quiet_native_output():
-                    importlib.import_module("executive.runner")  # imports PyBullet, which prints
+                    load_world(getattr(args, "world", "pybullet")).ready()  # PyBullet prints as it loads
             except ImportError as error:
                 print(f"executive {args.command}: the simulator cannot be loaded ({error}); "
                       f"reinstall with pip install contact-executive", file=sys.stderr)
@@ -135,11 +138,9 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _needs_the_simulator(args: argparse.Namespace) -> bool:
-    """Whether the command reads tasks or scenes (and so loads PyBullet); reading a run's log,
-    viewing, exporting it or reporting over a bench does not."""
-    if args.command == "export":
-        return args.source.suffix in (".yaml", ".yml")
-    return args.command not in ("inspect", "view", "report")
+    """Whether the command runs a world (and so loads its simulator); reading tasks and scenes
+    (validate, ops, skills, export of a task), a run's log or a bench's report does not."""
+    return args.command in ("run", "bench")
 
 
 def _ops(args: argparse.Namespace) -> int:
@@ -153,18 +154,24 @@ def _ops(args: argparse.Namespace) -> int:
 
 
 def _skills(args: argparse.Namespace) -> int:
-    """What each skill moves, the Θ it takes and its bounds, what it needs in hand, what it recovers."""
-    from executive.errors import choices_hint
-    from executive.loader import SCENES  # the loader is the one place that reads the scene registry
-    if args.scene is not None and args.scene not in SCENES:
-        print(f"{args.scene}:1:1: unknown scene{choices_hint(args.scene, SCENES)}", file=sys.stderr)
-        return EXIT_BAD_INPUT
-    for name, entry in SCENES.items():
-        if args.scene in (None, name):
-            held = ", ".join(entry.held_at_start) or "nothing"
-            print(f"{name} (hands hold {held} at t = 0):")
-            for contract in entry.contracts.values():
-                print(f"  {contract.describe()}")
+    """The library's skills and their parameters; with a scene (a shipped name or a scene file),
+    that scene's skills: what each moves, the Θ it takes and its bounds, what it needs in hand,
+    what it recovers."""
+    from executive.loader import DEFAULT_WORLD, SceneReader
+    from executive.yaml_source import Located
+    from skills.library import all_skills
+    if args.scene is None:
+        for entry in all_skills().values():
+            theta = entry.theta.describe() if entry.theta else "takes no Θ"
+            params = ", ".join(param.name if param.default is None else f"{param.name}={param.default}"
+                               for param in entry.params)
+            print(f"{entry.name}: {entry.summary} ({theta}; params: {params})")
+        return EXIT_SUCCESS
+    scene = SceneReader(DEFAULT_WORLD).scene(Located(args.scene, "(command line)", 1, 1), Path.cwd() / "_")
+    held = ", ".join(scene.held_at_start) or "nothing"
+    print(f"{scene.name} ({scene.path}; hands hold {held} at t = 0):")
+    for contract in scene.contracts.values():
+        print(f"  {contract.describe()}")
     return EXIT_SUCCESS
 
 
@@ -242,13 +249,13 @@ def _run(args: argparse.Namespace) -> int:
     from executive.loader import load_task
     from executive.runner import RunOptions, run_task
     signal.signal(signal.SIGTERM, _raise_stop)
-    task = load_task(args.task)
+    task = load_task(args.task, world=args.world)
     if args.perception:
         task = replace(task, perception=args.perception)
     out = args.out or Path("runs") / f"{task.name}-seed{args.seed}"
     with _quiet_native_output():
         result = run_task(task, RunOptions(seed=args.seed, out_dir=out, gui=args.gui,
-                                           recovery=not args.no_recovery))
+                                           recovery=not args.no_recovery, world=args.world))
     attempts = {record["step"]: record["attempt"] for record in result.attempts}
     print(f"{task.name}: tree {result.status} after {result.ticks} ticks, "
           f"{result.time_s:.1f} s simulated ({result.reason})")

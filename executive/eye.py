@@ -18,7 +18,7 @@ from executive.tracking import RegionTracking
 from perception.hierarchy import HierarchyParams, HierarchyResult, ObjectView, Relation, estimate_hierarchy
 from perception.misalignment import Plane, misalignment_m, pixel_to_plane_world, region_centroid_px
 from perception.overlay import check_picture, write_png
-from sims.camera import Frame
+from skills.world import World
 
 _AXES = {"x": 0, "y": 1}
 PERCEPTION_PERIOD_S = 0.2  # tracked regions are updated from a frame this often
@@ -68,41 +68,39 @@ class Observation:
 
 
 class Eye:
-    """Renders the station's head camera and asks perception about pairs of regions."""
+    """Takes the world's head camera frames and asks perception about pairs of regions."""
 
-    def __init__(self, station, regions: dict[str, tuple[str, tuple[int, ...] | None]],
-                 frames_dir: Path | None, tracking: RegionTracking | None = None,
+    def __init__(self, world: World, frames_dir: Path | None, tracking: RegionTracking | None = None,
                  pairs: tuple[tuple[str, str], ...] = ()) -> None:
-        self.station = station
-        self.regions = regions
+        self.world = world
         self.frames_dir = frames_dir
         self.tracking = tracking
         self.pairs = pairs
         self.mode = "tracked" if tracking is not None else "oracle"
         self.params = CHECK_HIERARCHY
         self.frames_taken = 0
-        self.pinhole = station.spec.camera.pinhole()
+        self.pinhole = world.camera
         self._hidden: dict[str, np.ndarray] = {}
         self._estimates: dict[tuple[str, str], HierarchyResult] = {}  # this frame's, by pair
 
     def view(self, region: str) -> ObjectView:
         if self.tracking is not None:
             return self.tracking.view(region)
-        obj, links = self.regions[region]
-        return self.station.oracle_template(obj, links)  # the labelled ablation: ground truth by declaration
+        return self.world.oracle_view(region)  # the labelled ablation: ground truth by declaration
 
-    def frame(self) -> Frame:
+    def frame(self) -> np.ndarray:
+        """The camera's RGB frame now."""
         self.frames_taken += 1
-        return self.station.render()
+        return self.world.image_rgb()
 
-    def perceive(self) -> Frame:
+    def perceive(self) -> np.ndarray:
         """A frame; tracked regions follow into it, and what each pair hides of the other
         (from the hierarchy at this frame) is kept for the next frame's non-shielded scoring."""
         frame = self.frame()
         self._estimates = {}
         if self.tracking is not None:
-            self.tracking.step(frame.rgb, self._hidden)
-            self._hidden = self._occlusions(frame.rgb)
+            self.tracking.step(frame, self._hidden)
+            self._hidden = self._occlusions(frame)
         return frame
 
     def _occlusions(self, image: np.ndarray) -> dict[str, np.ndarray]:
@@ -129,7 +127,7 @@ class Eye:
             return Observation(None, None, np.zeros(len(delta.components)), None,
                                self._save(frame, None, None, None, f"{label}: cannot tell, {unseen}"),
                                cannot_tell=unseen)
-        result = self._estimates.get((region_a, region_b)) or estimate_hierarchy(frame.rgb, view_a, view_b,
+        result = self._estimates.get((region_a, region_b)) or estimate_hierarchy(frame, view_a, view_b,
                                                                                  self.params)
         if not result.conclusive:
             reason = (f"the votes do not decide ({result.votes_a_px} px for {region_a}, {result.votes_b_px} px "
@@ -216,14 +214,14 @@ class Eye:
         chosen = np.array([full[_AXES[axis]] for axis in delta.components])
         return chosen, float(np.linalg.norm(chosen))
 
-    def _save(self, frame: Frame, view_a, view_b, result, title: str) -> str | None:
+    def _save(self, frame: np.ndarray, view_a, view_b, result, title: str) -> str | None:
         if self.frames_dir is None:
             return None
         self.frames_dir.mkdir(parents=True, exist_ok=True)
         path = self.frames_dir / f"check_{self.frames_taken:04d}.png"
         if result is None:
-            write_png(str(path), frame.rgb)
+            write_png(str(path), frame)
         else:
-            write_png(str(path), check_picture(frame.rgb, view_a, view_b, result, title=title, scale=3,
+            write_png(str(path), check_picture(frame, view_a, view_b, result, title=title, scale=3,
                                           focus_padding_px=40))
         return str(path)

@@ -6,13 +6,12 @@ raises TaskFileError at the offending line and column, naming the valid choices.
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from executive.errors import ErrorCollector, TaskFileError, choices_hint
 from executive.registry import ALGORITHM_PARAMS, NODE_TYPES
+from executive.scene_file import load_scene
 from executive.specs import (
     OP_FORMAT,
     TASK_FORMAT,
@@ -26,10 +25,20 @@ from executive.specs import (
     TaskSpec,
     TreeNodeSpec,
 )
+from executive.worlds import DEFAULT_WORLD, load_world
+from executive.yaml_fields import Keys
+from executive.yaml_fields import check_format as _format
+from executive.yaml_fields import choice as _choice
+from executive.yaml_fields import kind_of as _kind
+from executive.yaml_fields import mapping as _mapping
+from executive.yaml_fields import number as _number
+from executive.yaml_fields import source_of as _source
+from executive.yaml_fields import string as _string
 from executive.yaml_source import Located, load_located
 from perception.hierarchy import Relation
-from sims.scenes import SCENES
-from trees import OPS_DIRECTORY, shipped_tasks
+from skills.library import all_skills
+from skills.scene import SceneSpec
+from trees import OPS_DIRECTORY, shipped_scenes, shipped_tasks
 
 PERCEPTION_MODES = ("tracked", "oracle")  # the first is the default
 CHECK_KINDS = ("hierarchy", "accompany")
@@ -41,16 +50,6 @@ GROUP_ATTEMPTS_RANGE = (1, 50)
 PLANE_Z_RANGE_M = (-1.0, 2.0)
 OP_NUMBERS = (1, 8)
 
-
-@dataclass(frozen=True)
-class Keys:
-    """The keys a mapping in a file must and may have: what the loader accepts, and what
-    executive.schema turns into the JSON Schemas editors complete from (one source for both)."""
-
-    required: tuple[str, ...]
-    optional: tuple[str, ...] = ()
-
-
 OP_KEYS = Keys(("format", "op", "name", "summary", "change", "roles", "check", "algorithm", "parameters", "tree"))
 CHECK_KEYS = Keys(("kind", "pair", "goal"), ("expect",))
 PARAM_SPEC_KEYS = Keys(("default", "description"), ("min", "max", "integer", "vector"))
@@ -58,64 +57,6 @@ TASK_KEYS = Keys(("format", "task", "scene", "success", "steps"), ("perception",
 GROUP_KEYS = Keys(("id", "steps"), ("max_attempts",))
 STEP_KEYS = Keys(("op", "bind", "skill"), ("id", "recovery", "params", "delta"))
 DELTA_KEYS = Keys((), ("plane_z_m", "components", "goal_offset_m"))
-
-
-def _source(node: Located) -> Source:
-    return Source(node.path, node.line, node.column)
-
-
-def _mapping(node: Located, what: str, required: tuple[str, ...] | Keys, optional: tuple[str, ...] = ()
-             ) -> dict[str, Located]:
-    if isinstance(required, Keys):
-        keys = required
-        required, optional = keys.required, keys.optional
-    if not isinstance(node.value, dict):
-        raise node.error(f"{what} must be a mapping, got {_kind(node.value)}")
-    allowed = required + optional
-    for key in node.value:
-        if key not in allowed:
-            raise node.key_error(key, f"unknown key {key!r} in {what}{choices_hint(key, allowed)}")
-    for key in required:
-        if key not in node.value:
-            raise node.error(f"{what} is missing {key!r} (needs: {', '.join(required)})")
-    return node.value
-
-
-def _kind(value: Any) -> str:
-    return {dict: "a mapping", list: "a list", str: "a string", bool: "true/false",
-            int: "a whole number", float: "a number", type(None): "nothing"}.get(type(value), type(value).__name__)
-
-
-def _string(node: Located, what: str) -> str:
-    if not isinstance(node.value, str) or not node.value.strip():
-        raise node.error(f"{what} must be a non-empty string, got {_kind(node.value)}")
-    return node.value
-
-
-def _choice(node: Located, what: str, choices) -> str:
-    value = _string(node, what)
-    if value not in choices:
-        raise node.error(f"unknown {what} {value!r}{choices_hint(value, choices)}")
-    return value
-
-
-def _number(node: Located, what: str, minimum: float | None = None, maximum: float | None = None,
-            integer: bool = False) -> float | int:
-    value = node.value
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or (integer and not isinstance(value, int)):
-        raise node.error(f"{what} must be {'a whole number' if integer else 'a number'}, got {_kind(value)}")
-    if not math.isfinite(value):
-        raise node.error(f"{what} must be a finite number, got {value}")
-    if minimum is not None and value < minimum or maximum is not None and value > maximum:
-        low = "-inf" if minimum is None else minimum
-        high = "inf" if maximum is None else maximum
-        raise node.error(f"{what} = {value} is out of range [{low}, {high}]")
-    return value
-
-
-def _format(root: dict[str, Located], expected: str) -> None:
-    if root["format"].value != expected:
-        raise root["format"].error(f"format must be {expected!r}, got {root['format'].value!r}")
 
 
 # --- operation templates -------------------------------------------------------------------
@@ -236,13 +177,50 @@ def find_task(argument: str | Path) -> Path:
     raise TaskFileError(str(path), 1, 1, f"no such file, nor a shipped task{choices_hint(name, shipped)}")
 
 
-def load_task(path: str | Path, templates: dict[str, OpTemplate] | None = None) -> TaskSpec:
-    """The task in a file (or a shipped task by name, see find_task)."""
+def load_task(path: str | Path, templates: dict[str, OpTemplate] | None = None, world: str = DEFAULT_WORLD) -> TaskSpec:
+    """The task in a file (or a shipped task by name, see find_task), with its scene file read
+    against the named world backend's parts."""
     templates = templates if templates is not None else load_op_templates()
-    return _load_task(find_task(path), templates, stack=())
+    return _load_task(find_task(path), templates, stack=(), scenes=SceneReader(world))
 
 
-def _load_task(path: Path, templates: dict[str, OpTemplate], stack: tuple[Path, ...]) -> TaskSpec:
+class SceneReader:
+    """Reads each scene file a task (and what it includes) names once, against one backend's parts."""
+
+    def __init__(self, world: str) -> None:
+        self.world = world
+        self._read: dict[Path, SceneSpec] = {}
+
+    def scene(self, node: Located, task_path: Path) -> SceneSpec:
+        """``scene:`` — a shipped scene's name, or a scene file relative to the task file."""
+        value = _string(node, "scene")
+        shipped = shipped_scenes()
+        target = (task_path.parent / value).resolve()
+        if not target.is_file():
+            if value in shipped:
+                target = shipped[value]
+            else:
+                raise node.error(f"no scene file {value!r} beside the task, nor a shipped scene"
+                                 f"{choices_hint(value, shipped)}")
+        return self.scene_file(target)
+
+    def scene_file(self, path: Path) -> SceneSpec:
+        path = path.resolve()
+        if path not in self._read:
+            self._read[path] = load_scene(path, load_world(self.world).part_kinds(), all_skills())
+        return self._read[path]
+
+
+def read_scene(argument: str | Path, world: str = DEFAULT_WORLD) -> SceneSpec:
+    """A scene file, or a shipped scene by name."""
+    shipped = shipped_scenes()
+    path = Path(argument)
+    if not path.is_file() and str(argument) in shipped:
+        path = shipped[str(argument)]
+    return SceneReader(world).scene_file(path)
+
+
+def _load_task(path: Path, templates: dict[str, OpTemplate], stack: tuple[Path, ...], scenes: SceneReader) -> TaskSpec:
     """Reports every error it can in one pass (up to MAX_ERRORS_PER_FILE): each top-level value
     and each step is checked on its own, so one mistake does not hide the next."""
     node = load_located(path)
@@ -250,7 +228,8 @@ def _load_task(path: Path, templates: dict[str, OpTemplate], stack: tuple[Path, 
     errors = ErrorCollector()
     errors.attempt(_format, root, TASK_FORMAT)
     name = errors.attempt(_string, root["task"], "task")
-    scene_name = errors.attempt(_choice, root["scene"], "scene", SCENES)
+    scene = errors.attempt(scenes.scene, root["scene"], path)
+    scene_name = scene.name if scene is not None else None
     perception: str | None = PERCEPTION_MODES[0]
     if "perception" in root:
         perception = errors.attempt(_choice, root["perception"], "perception", PERCEPTION_MODES)
@@ -260,13 +239,11 @@ def _load_task(path: Path, templates: dict[str, OpTemplate], stack: tuple[Path, 
     includes: list[str] = []
     items: list[StepSpec | GroupSpec] = []
     success: str | None = None
-    if scene_name is not None:  # steps bind the scene's regions and skills
-        scene = SCENES[scene_name]
+    if scene is not None:  # steps bind the scene's regions and skills
         success = errors.attempt(_choice, root["success"], "success (ground truth)", scene.truths)
-        items = errors.attempt(_items, root["steps"], path, scene_name, scene, templates, stack, includes,
-                               errors) or []
-    if scene_name is not None and not stack:  # the whole task, includes spliced in
-        _check_held(_flatten(items), SCENES[scene_name], errors)
+        items = errors.attempt(_items, root["steps"], path, scene, templates, stack, includes, errors, scenes) or []
+    if scene is not None and not stack:  # the whole task, includes spliced in
+        _check_held(_flatten(items), scene, errors)
     seen: dict[str, Source] = {}
     for item in _all_items(items):
         if item.id in seen:
@@ -275,9 +252,9 @@ def _load_task(path: Path, templates: dict[str, OpTemplate], stack: tuple[Path, 
         seen.setdefault(item.id, item.source)
     errors.raise_any()
     # raise_any raised if any part failed: each of these is set.
-    assert name is not None and scene_name is not None and perception is not None and success is not None \
-        and max_ticks is not None
-    return TaskSpec(name=name, scene=scene_name, perception=perception, success_truth=success,
+    assert name is not None and scene is not None and scene_name is not None and perception is not None \
+        and success is not None and max_ticks is not None
+    return TaskSpec(name=name, scene=scene_name, scene_spec=scene, perception=perception, success_truth=success,
                     max_ticks=int(max_ticks), steps=tuple(_flatten(items)), source=_source(node),
                     includes=tuple(includes), items=tuple(items))
 
@@ -286,20 +263,20 @@ def _raise(error: TaskFileError) -> None:
     raise error
 
 
-def _items(node: Located, path: Path, scene_name: str, scene, templates, stack: tuple[Path, ...],
-           includes: list[str], errors: ErrorCollector) -> list[StepSpec | GroupSpec]:
+def _items(node: Located, path: Path, scene: SceneSpec, templates, stack: tuple[Path, ...],
+           includes: list[str], errors: ErrorCollector, scenes: SceneReader) -> list[StepSpec | GroupSpec]:
     """A list of steps, groups and includes (spliced in); a step in error is reported and left out."""
     if not isinstance(node.value, list) or not node.value:
         raise node.error("steps must be a non-empty list")
     items: list[StepSpec | GroupSpec] = []
     for item in node.value:
         if isinstance(item.value, dict) and "include" in item.value:
-            included = errors.attempt(_include, item, path, scene_name, templates, stack + (path.resolve(),))
+            included = errors.attempt(_include, item, path, scene, templates, stack + (path.resolve(),), scenes)
             if included is not None:
                 items.extend(included.items)
                 includes.append(included.source.path)
         elif isinstance(item.value, dict) and "group" in item.value:
-            group = errors.attempt(_group, item, path, scene_name, scene, templates, stack, includes, errors)
+            group = errors.attempt(_group, item, path, scene, templates, stack, includes, errors, scenes)
             if group is not None:
                 items.append(group)
         else:
@@ -309,14 +286,14 @@ def _items(node: Located, path: Path, scene_name: str, scene, templates, stack: 
     return items
 
 
-def _group(item: Located, path: Path, scene_name: str, scene, templates, stack: tuple[Path, ...],
-           includes: list[str], errors: ErrorCollector) -> GroupSpec:
+def _group(item: Located, path: Path, scene: SceneSpec, templates, stack: tuple[Path, ...],
+           includes: list[str], errors: ErrorCollector, scenes: SceneReader) -> GroupSpec:
     group = _mapping(_mapping(item, "a group item", ("group",))["group"], "a group", GROUP_KEYS)
     attempts = _number(group["max_attempts"], "max_attempts", *GROUP_ATTEMPTS_RANGE, integer=True) \
         if "max_attempts" in group else 1
     return GroupSpec(id=_string(group["id"], "id"), max_attempts=int(attempts),
-                     items=tuple(_items(group["steps"], path, scene_name, scene, templates, stack, includes,
-                                        errors)),
+                     items=tuple(_items(group["steps"], path, scene, templates, stack, includes, errors,
+                                        scenes)),
                      source=_source(item))
 
 
@@ -333,7 +310,8 @@ def _flatten(items) -> list[StepSpec]:
     return [item for item in _all_items(items) if isinstance(item, StepSpec)]
 
 
-def _include(item: Located, path: Path, scene_name: str, templates, stack: tuple[Path, ...]) -> TaskSpec:
+def _include(item: Located, path: Path, scene: SceneSpec, templates, stack: tuple[Path, ...],
+             scenes: SceneReader) -> TaskSpec:
     fields = _mapping(item, "an include", ("include",))
     target = (path.parent / _string(fields["include"], "include")).resolve()
     if target in stack:
@@ -343,13 +321,15 @@ def _include(item: Located, path: Path, scene_name: str, templates, stack: tuple
         raise fields["include"].error(f"includes nest deeper than {MAX_INCLUDE_DEPTH}")
     if not target.exists():
         raise fields["include"].error(f"no such file: {target}")
-    included = _load_task(target, templates, stack)
-    if included.scene != scene_name:
-        raise fields["include"].error(f"{target.name} is for scene {included.scene!r}, this task for {scene_name!r}")
+    included = _load_task(target, templates, stack, scenes)
+    assert included.scene_spec is not None
+    if included.scene_spec is not scene:
+        raise fields["include"].error(f"{target.name} is for scene {included.scene!r} ({included.scene_spec.path}), "
+                                      f"this task for {scene.name!r} ({scene.path})")
     return included
 
 
-def _step(node: Located, templates: dict[str, OpTemplate], scene) -> StepSpec:
+def _step(node: Located, templates: dict[str, OpTemplate], scene: SceneSpec) -> StepSpec:
     fields = _mapping(node, "a step", STEP_KEYS)
     template = templates[_choice(fields["op"], "operation", templates)]
     bind_node = fields["bind"]
@@ -372,7 +352,8 @@ def _step(node: Located, templates: dict[str, OpTemplate], scene) -> StepSpec:
                     params=params, delta=delta, source=_source(node))
 
 
-def _check_contract(scene, template: OpTemplate, fields: dict[str, Located], skill: str, recovery: str | None,
+def _check_contract(scene: SceneSpec, template: OpTemplate, fields: dict[str, Located], skill: str,
+                    recovery: str | None,
                     theta0: Any, node: Located) -> None:
     """The step against its skill's contract (skills.contract): Θ's size and bounds, role A bound
     to what the skill moves, and a recovery that recovers this skill."""
@@ -404,7 +385,7 @@ def _check_contract(scene, template: OpTemplate, fields: dict[str, Located], ski
                                        f", not for {skill!r}")
 
 
-def _check_held(steps: list[StepSpec], scene, errors: ErrorCollector) -> None:
+def _check_held(steps: list[StepSpec], scene: SceneSpec, errors: ErrorCollector) -> None:
     """What each step's skill needs in hand against what the hands hold by then, from the
     scene's start through the steps before it, in order."""
     held = set(scene.held_at_start)

@@ -26,8 +26,9 @@ from executive.log import LOG_FORMAT, TreeLog
 from executive.policy import accompanied
 from executive.specs import TaskSpec
 from executive.tracking import RegionTracking
+from executive.worlds import DEFAULT_WORLD, build_world
 from perception.hierarchy import ObjectView
-from sims.scenes import SCENES
+from skills.world import Evaluation, World
 
 FAULT_CHECK_EVERY_TICKS = 60
 
@@ -46,7 +47,8 @@ class RunOptions:
     """seed: picks the scene's parameters; out_dir: where the log and frames go; gui: open the
     PyBullet window; recovery: False gives one attempt per operation (the open-loop baseline);
     save_frames: write a picture of every check; log_ticks: write a line per tick (the outcome
-    line is always written); scene_params: the scene's parameters, when not drawn from the seed."""
+    line is always written); fixed_draws: some of the scene's draws by name, instead of drawn
+    from the seed (one folder, many trials); world: the world backend (executive.worlds)."""
 
     seed: int = 0
     out_dir: Path = Path("runs/run")
@@ -54,7 +56,8 @@ class RunOptions:
     recovery: bool = True
     save_frames: bool = True
     log_ticks: bool = True
-    scene_params: object | None = None  # instead of drawing them from the seed (e.g. one folder, many trials)
+    fixed_draws: dict | None = None
+    world: str = DEFAULT_WORLD
 
 
 @dataclass(frozen=True)
@@ -91,14 +94,13 @@ def versions() -> dict[str, str]:
 
 
 def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
-    entry = SCENES[task.scene]
+    scene = task.scene_spec
+    assert scene is not None, "tasks come from the loader, which reads their scene"
     out_dir = Path(options.out_dir)
     frames_dir = out_dir / "frames" if options.save_frames else None
     log = TreeLog(out_dir / "tree.jsonl")  # first: a folder that cannot be written fails before the simulator starts
     try:
-        params = options.scene_params if options.scene_params is not None else \
-            entry.sample_params(np.random.default_rng(options.seed))
-        scene = entry.build(params, gui=options.gui)
+        world, evaluation, draws = build_world(scene, options.seed, options.fixed_draws, options.gui, options.world)
     except BaseException:
         log.close()
         raise
@@ -108,15 +110,16 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
     status, reason, tick, signum = "interrupted", "", 0, None
     completed = 0  # ticks whose tree tick is done and logged
     try:
-        context = RunContext(scene=scene, eye=_eye(task, entry, scene, frames_dir, options.seed),
-                             recovery=options.recovery)
-        perception_ticks = max(1, round(PERCEPTION_PERIOD_S / scene.station.control_period_s))
+        context = RunContext(world=world, eye=_eye(task, world, frames_dir, options.seed), recovery=options.recovery)
+        perception_ticks = max(1, round(PERCEPTION_PERIOD_S / world.control_period_s))
         root = build_tree(task, context)
         nodes, ids = structure(root)
         log.write({"type": "header", "format": LOG_FORMAT, "task": task.name, "task_file": task.source.path,
-                   "scene": task.scene, "seed": options.seed, "recovery": options.recovery,
+                   "scene": task.scene, "scene_file": str(scene.path), "world": options.world,
+                   "seed": options.seed, "recovery": options.recovery,
                    "perception": task.perception, "regions": context.eye.mode,
-                   "control_period_s": scene.station.control_period_s, "versions": versions(),
+                   "control_period_s": world.control_period_s, "versions": versions(),
+                   "draws": {name: np.asarray(value).tolist() for name, value in draws.items()},
                    "steps": [{"id": s.id, "op": s.template.number, "name": s.template.name,
                               "algorithm": s.template.algorithm, "bindings": s.bindings,
                               "skill": s.skill, "recovery": s.recovery, "params": s.params}
@@ -130,24 +133,24 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
         true_looks: dict[str, np.ndarray] = {}  # step → where the rendered regions were at its look
         for tick in range(1, task.max_ticks + 1):
             context.events.clear()
-            with scene.station.sealed():  # the tree decides from the camera and the encoders only
+            with evaluation.sealed():  # the tree decides from the camera and the encoders only
                 tree.tick()
             frames = []
             for event in context.events:
                 if event["event"] == "check":
                     if event.get("frame"):
                         frames.append(event["frame"])
-                    event["ground_truth"] = _check_truth(event, steps_by_id[event["step"]], entry, scene,
+                    event["ground_truth"] = _check_truth(event, steps_by_id[event["step"]], evaluation,
                                                          context.eye, true_looks)
                     checks.append(event)
                 elif event["event"] == "look":
                     step = steps_by_id[event["step"]]
                     true_looks[step.id] = context.eye.mask_centroids_on_plane(
-                        tuple(view.mask for view in _templates(entry, scene, event["pair"])), step.delta.plane_z_m)
+                        tuple(view.mask for view in _rendered(evaluation, event["pair"])), step.delta.plane_z_m)
                 elif event["event"] == "attempt":
                     attempts.append(event)
             if options.log_ticks:
-                log.write({"type": "tick", "tick": tick, "time_s": scene.station.time_s,
+                log.write({"type": "tick", "tick": tick, "time_s": world.time_s,
                            "nodes": visited.lines(), "blackboard": _blackboard(task),
                            "events": context.events, "frames": frames})
             completed = tick
@@ -155,13 +158,13 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
                 status = "success" if root.status is Status.SUCCESS else "failure"
                 reason = _last_message(root)
                 break
-            scene.station.step_control()
+            world.step_control()
             if context.eye.tracking is not None and tick % perception_ticks == 0:
-                with scene.station.sealed():
+                with evaluation.sealed():
                     context.eye.perceive()
-            if tick % FAULT_CHECK_EVERY_TICKS == 0 and (faults := scene.station.faults()):
+            if tick % FAULT_CHECK_EVERY_TICKS == 0 and (faults := evaluation.faults()):
                 status = "fault"
-                reason = "; ".join(f"{f.object_name} {f.reason}" for f in faults)
+                reason = "; ".join(faults)
                 root.stop(Status.INVALID)
                 break
     except KeyboardInterrupt as stop:
@@ -172,9 +175,12 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
         status, reason = "error", f"{type(error).__name__}: {error}"
         tick = completed
     finally:
-        truth = {} if scene.station.client_id < 0 else scene.ground_truth()
-        time_s = scene.station.time_s
-        scene.station.close()
+        try:
+            truth = evaluation.ground_truth()
+        except Exception as error:  # the world died (its error is the outcome): say so, with no truth
+            truth, reason = {}, f"{reason} (no ground truth: {type(error).__name__}: {error})"
+        time_s = world.time_s
+        evaluation.close()
         success_truth = bool(truth.get(task.success_truth, False))
         log.write({"type": "outcome", "status": status, "reason": reason, "ticks": tick, "time_s": time_s,
                    "ground_truth": {**truth, "task_success": success_truth,
@@ -186,13 +192,13 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
                      coverage=visited.coverage if visited is not None else {})
 
 
-def _templates(entry, scene, pair: list[str]) -> tuple[ObjectView, ObjectView]:
+def _rendered(evaluation: Evaluation, pair: list[str]) -> tuple[ObjectView, ObjectView]:
     """The pair's regions rendered alone now (ground truth: evaluation only)."""
-    (object_a, links_a), (object_b, links_b) = (entry.regions[region] for region in pair)
-    return scene.station.template(object_a, links_a), scene.station.template(object_b, links_b)
+    region_a, region_b = pair
+    return evaluation.region_now(region_a), evaluation.region_now(region_b)
 
 
-def _check_truth(event: dict, step, entry, scene, eye: Eye, true_looks: dict[str, np.ndarray]) -> dict:
+def _check_truth(event: dict, step, evaluation: Evaluation, eye: Eye, true_looks: dict[str, np.ndarray]) -> dict:
     """What the check should have seen, from the simulator (evaluation only, after the tick):
     the relation and δ of the regions rendered alone, or for an accompany check whether the
     rendered B moved with A since the step's look."""
@@ -200,32 +206,32 @@ def _check_truth(event: dict, step, entry, scene, eye: Eye, true_looks: dict[str
         before = true_looks.get(step.id)
         if before is None:
             return {"relation": None}
-        after = eye.mask_centroids_on_plane(tuple(view.mask for view in _templates(entry, scene, event["pair"])),
+        after = eye.mask_centroids_on_plane(tuple(view.mask for view in _rendered(evaluation, event["pair"])),
                                             step.delta.plane_z_m)
         went_with, _, _, lag = accompanied(before, after, step.params["delta0_m"], AccompanyCheck.min_motion_m)
         return {"relation": "accompanied" if went_with else "left_behind",
                 "delta_m": np.nan_to_num(lag, nan=0.0, posinf=0.0, neginf=0.0).tolist()}
-    (object_a, links_a), (object_b, links_b) = (entry.regions[region] for region in event["pair"])
-    templates = _templates(entry, scene, event["pair"])  # rendered once, for the true relation and the true δ
-    relation = scene.station.true_relation(object_a, object_b, links_a=links_a, links_b=links_b, templates=templates)
+    views = _rendered(evaluation, event["pair"])  # rendered once, for the true relation and the true δ
+    region_a, region_b = event["pair"]
+    relation = evaluation.true_relation(region_a, region_b, views=views)
     truth = {"relation": None if relation is None else relation.value}
-    true_delta = eye.delta_m(*templates, step.delta)
+    true_delta = eye.delta_m(*views, step.delta)
     if true_delta is not None:
         truth["delta_m"] = true_delta.tolist()
     return truth
 
 
-def _eye(task: TaskSpec, entry, scene, frames_dir: Path | None, seed: int) -> Eye:
+def _eye(task: TaskSpec, world: World, frames_dir: Path | None, seed: int) -> Eye:
     """The run's camera: regions tracked from frames, or rendered alone (oracle)."""
     if task.perception == "oracle":
-        return Eye(scene.station, entry.regions, frames_dir)
+        return Eye(world, frames_dir)
     checked = {(step.bindings[step.template.check.pair[0]], step.bindings[step.template.check.pair[1]]):
                step.template.check.kind for step in task.steps}
     names = sorted({region for pair in checked for region in pair})  # only what checks look at
     pairs = tuple(sorted(pair for pair, kind in checked.items() if kind == "hierarchy"))
-    tracking = RegionTracking(scene.station, entry.regions, names, entry.deformable,
-                              np.random.default_rng([seed, 1]))
-    return Eye(scene.station, entry.regions, frames_dir, tracking, pairs)
+    assert task.scene_spec is not None
+    tracking = RegionTracking(world, names, task.scene_spec.deformable, np.random.default_rng([seed, 1]))
+    return Eye(world, frames_dir, tracking, pairs)
 
 
 class VisitedNodes(py_trees.visitors.VisitorBase):

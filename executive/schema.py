@@ -3,7 +3,7 @@ values (yaml-language-server reads the ``# yaml-language-server: $schema=…`` l
 file).
 
 Generated from the loader's own definitions — its key tables (executive.loader ``*_KEYS``), its
-choices and ranges, the node registry, the operation templates on disk and the scenes — so the
+choices and ranges, the node registry, the operation templates on disk and the shipped scenes — so the
 schema cannot say what the loader would refuse. ``python -m executive.schema`` rewrites
 trees/schemas/; a test fails when the committed files are stale. The loader stays the judge: a
 schema cannot express everything it checks (Θ's size against δ's components, ε_min ≤ ε0).
@@ -19,8 +19,7 @@ from executive.loader import Keys
 from executive.registry import ALGORITHM_PARAMS, NODE_TYPES
 from executive.specs import OP_FORMAT, TASK_FORMAT, ParamSpec
 from perception.hierarchy import Relation
-from sims.scenes import SCENES
-from trees import SCHEMAS_DIRECTORY
+from trees import SCHEMAS_DIRECTORY, shipped_scenes
 
 DRAFT = "http://json-schema.org/draft-07/schema#"
 
@@ -45,6 +44,11 @@ def _enum(values, description: str) -> dict:
     return {"enum": sorted(values), "description": description}
 
 
+def _name(examples, description: str) -> dict:
+    """A name the scene defines: any string; the shipped scenes' names as examples."""
+    return {"type": "string", "examples": sorted(examples), "description": description}
+
+
 def _range(low, high, integer: bool = False, description: str = "") -> dict:
     return {"type": "integer" if integer else "number", "minimum": low, "maximum": high,
             "description": description}
@@ -52,8 +56,9 @@ def _range(low, high, integer: bool = False, description: str = "") -> dict:
 
 def task_schema(templates=None) -> dict:
     templates = templates if templates is not None else loader.load_op_templates()
-    regions = {region for scene in SCENES.values() for region in scene.regions}
-    skills = {skill for scene in SCENES.values() for skill in scene.skill_names}
+    scenes = [loader.SceneReader(loader.DEFAULT_WORLD).scene_file(path) for path in shipped_scenes().values()]
+    regions = sorted({region for scene in scenes for region in scene.regions})
+    skills = sorted({skill for scene in scenes for skill in scene.skill_names})
     roles = sorted({role for template in templates.values() for role in template.roles})
     param_specs: dict[str, ParamSpec] = {}
     for template in sorted(templates.values(), key=lambda t: t.number):
@@ -78,11 +83,11 @@ def task_schema(templates=None) -> dict:
     step = _object(loader.STEP_KEYS, {
         "op": _enum(templates, "the operation template (executive ops lists them)"),
         "id": {"type": "string", "description": "the step's id (default: the operation's name)"},
-        "bind": {"type": "object", "properties": {role: _enum(regions, f"the region bound to role {role}")
+        "bind": {"type": "object", "properties": {role: _name(regions, f"the scene's region bound to role {role}")
                                                   for role in roles},
                  "additionalProperties": False, "description": "the scene's regions bound to the roles"},
-        "skill": _enum(skills, "the skill that performs the operation"),
-        "recovery": _enum(skills, "the skill run before every retry"),
+        "skill": _name(skills, "the scene's skill that performs the operation"),
+        "recovery": _name(skills, "the scene's skill run before every retry"),
         "params": {"type": "object", "properties": params, "additionalProperties": False,
                    "description": "the policy's parameters (defaults and bounds in the template)"},
         "delta": {"$ref": "#/definitions/delta"}},
@@ -100,9 +105,9 @@ def task_schema(templates=None) -> dict:
         **_object(loader.TASK_KEYS, {
             "format": {"const": TASK_FORMAT},
             "task": {"type": "string", "description": "the task's name"},
-            "scene": _enum(SCENES, "the scene the task runs in"),
-            "success": _enum({t for scene in SCENES.values() for t in scene.truths},
-                             "the ground-truth predicate that judges the run (never read by the tree)"),
+            "scene": _name(shipped_scenes(), "the scene file, relative to the task, or a shipped scene's name"),
+            "success": _name({t for scene in scenes for t in scene.truths},
+                             "the scene's ground-truth predicate that judges the run (never read by the tree)"),
             "perception": _enum(loader.PERCEPTION_MODES, "regions tracked from frames, or rendered alone"),
             "max_ticks": _range(*loader.MAX_TICKS_RANGE, integer=True, description="ticks before the run stops"),
             "steps": {"$ref": "#/definitions/steps"}}),

@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from perception.hierarchy import Relation
+from skills.scene import SceneSpec
 
 OP_FORMAT = "contact-executive/op/1"
 TASK_FORMAT = "contact-executive/task/1"
@@ -128,3 +129,4 @@ class TaskSpec:
     source: Source
     includes: tuple[str, ...] = field(default=())
     items: tuple[StepSpec | GroupSpec, ...] = field(default=())
+    scene_spec: SceneSpec | None = field(default=None, compare=False, repr=False)  # the scene file, read

@@ -23,6 +23,7 @@ from perception.segment import (
     segment_deformable,
 )
 from perception.tracker import PlanarTracker, TrackerParams, TrackEstimate
+from skills.world import World
 
 # Fewer samples than the tracker's defaults: checks need a region every 0.2 s, and the
 # simulator's render already costs ~65 ms a frame.
@@ -101,28 +102,27 @@ class DeformableRegion:
 
 
 class RegionTracking:
-    """Follows the named regions of a station (name → (object, links)) from camera frames."""
+    """Follows the named regions of a world (skills.world.World) from camera frames, from the
+    regions it gives at t = 0."""
 
-    def __init__(self, station, regions: dict[str, tuple[str, tuple[int, ...] | None]], names,
-                 deformable: tuple[str, ...], rng: np.random.Generator) -> None:
-        self.station = station
-        self.regions = {name: regions[name] for name in names}
-        camera = station.spec.camera.pinhole()
+    def __init__(self, world: World, names, deformable: tuple[str, ...], rng: np.random.Generator) -> None:
+        self.world = world
+        self.regions = {name: world.regions[name] for name in names}
         self.followers: dict[str, PlanarTracker | DeformableRegion] = {}
         self._tool_poses = self._hand_poses()
-        for name, (obj, links) in self.regions.items():
-            template = station.template(obj, links)
+        for name, (obj, _) in self.regions.items():
+            start = world.start_region(name)
             if obj in deformable:
-                self.followers[name] = DeformableRegion(template)
+                self.followers[name] = DeformableRegion(start.view)
             else:
-                pose = station.transform_object_to_world(obj)
                 params = EXECUTIVE_TRACKER if obj in self._tool_poses else RESTING_TRACKER
-                self.followers[name] = PlanarTracker(camera, template, pose, rng, params)
+                self.followers[name] = PlanarTracker(world.camera, start.view, start.transform_object_to_world, rng,
+                                                     params)
 
     def _hand_poses(self) -> dict[str, np.ndarray]:
         """Each arm's tool pose now, from its joint encoders, by the object it holds."""
         poses = {}
-        for arm in self.station.arms.values():
+        for arm in self.world.arms.values():
             held = arm.held_object()
             if held is not None:
                 poses[held] = arm.kinematics.transform_tool_to_world(arm.joint_positions_rad()).homogeneous

@@ -123,6 +123,10 @@ class PandaArm:
     def held_object(self) -> str | None:
         return self._held
 
+    @property
+    def grip_force_n(self) -> float:
+        return self._grasp_spec.max_force_n
+
 
 def quaternion_xyzw(rotation: np.ndarray) -> tuple[float, float, float, float]:
     """PyBullet's (x, y, z, w) quaternion of a rotation matrix."""

@@ -9,10 +9,26 @@ sheet act 3 mm thick). Dimensions are [m], masses [kg], positions world frame, q
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
 
-import numpy as np
 import pybullet
+
+from sims.part_specs import (
+    BendingSheetSpec,
+    BoxSpec,
+    CylinderSpec,
+    DishSpec,
+    EggSpec,
+    FolderSpec,
+    LidSpec,
+    MeshSpec,
+    PanSpec,
+    SpatulaSpec,
+    TraySpec,
+    UrdfSpec,
+)
 
 THIN_MARGIN_M = 1e-4
 
@@ -37,22 +53,6 @@ def wedge_vertices(length_m: float, width_m: float, front_thickness_m: float,
     return [[-half_l, -half_w, 0.0], [-half_l, half_w, 0.0], [half_l, -half_w, 0.0], [half_l, half_w, 0.0],
             [-half_l, -half_w, back_thickness_m], [-half_l, half_w, back_thickness_m],
             [half_l, -half_w, front_thickness_m], [half_l, half_w, front_thickness_m]]
-
-
-@dataclass(frozen=True)
-class PanSpec:
-    """A frying pan or a pot: flat bottom, a rim of boxes leaning out by ``rim_lean_rad`` (0 for
-    a pot's wall), a handle along +y of its frame (none when ``handle_length_m`` is 0)."""
-
-    radius_m: float = 0.16
-    bottom_thickness_m: float = 0.004
-    rim_height_m: float = 0.03
-    rim_lean_rad: float = 0.35
-    handle_length_m: float = 0.16
-    mass_kg: float = 0.8
-    friction: float = 0.4
-    rgba: tuple[float, float, float, float] = (0.18, 0.18, 0.2, 1.0)
-    segments: int = 28
 
 
 # PyBullet's createVisualShapeArray crashes beyond 16 shapes (3.2.7), so the visible rim has
@@ -147,53 +147,25 @@ def _pan_pieces(spec: PanSpec, rim_segments: int) -> list[Piece]:
     return pieces
 
 
-def add_pan(client: int, spec: PanSpec, position: tuple[float, float, float], yaw_rad: float = 0.0) -> int:
+def add_pan(client: int, spec: PanSpec, position: tuple[float, float, float],
+            orientation_xyzw=(0.0, 0.0, 0.0, 1.0)) -> int:
     """Pan (or pot) with its bottom's underside at ``position``."""
     visible_rim = _MAX_VISUAL_SHAPES - 1 - (spec.handle_length_m > 0)
     return add_compound(client, _pan_pieces(spec, spec.segments), _pan_pieces(spec, min(visible_rim, spec.segments)),
-                        spec.mass_kg, position, pybullet.getQuaternionFromEuler([0, 0, yaw_rad]), spec.friction)
+                        spec.mass_kg, position, orientation_xyzw, spec.friction)
 
 
-def pan_handle_end_local(spec: PanSpec) -> np.ndarray:
-    """Where a hand holds the pan, in the pan's frame [m]."""
-    return np.array([0.0, spec.radius_m + spec.handle_length_m - 0.03, spec.rim_height_m * 0.8])
 
-
-@dataclass(frozen=True)
-class LidSpec:
-    """A pot lid: a disc, a ring underneath that seats inside the pot's wall, a knob on top.
-    The body's frame is the disc's bottom centre."""
-
-    radius_m: float = 0.10
-    ring_radius_m: float = 0.087
-    knob_height_m: float = 0.03
-    mass_kg: float = 0.5
-    friction: float = 0.6
-    rgba: tuple[float, float, float, float] = (0.85, 0.85, 0.3, 1.0)
-
-
-def add_lid(client: int, spec: LidSpec, position: tuple[float, float, float]) -> int:
+def add_lid(client: int, spec: LidSpec, position: tuple[float, float, float],
+            orientation_xyzw=(0.0, 0.0, 0.0, 1.0)) -> int:
     pieces = [cylinder(spec.radius_m, 0.005, (0, 0, 0.0025), spec.rgba),
               cylinder(spec.ring_radius_m, 0.012, (0, 0, -0.006), spec.rgba),
               cylinder(0.015, spec.knob_height_m, (0, 0, 0.005 + spec.knob_height_m / 2), (0.1, 0.1, 0.1, 1.0))]
-    return add_compound(client, pieces, pieces, spec.mass_kg, position, friction=spec.friction)
+    return add_compound(client, pieces, pieces, spec.mass_kg, position, orientation_xyzw, spec.friction)
 
 
-@dataclass(frozen=True)
-class EggSpec:
-    """A fried egg: a disc whose edge is bevelled underneath (a thin, lifting rim) and tapered
-    on top, with a yolk. radius_m is the widest radius, at bevel_height_m above the bottom."""
-
-    radius_m: float = 0.04
-    thickness_m: float = 0.006
-    bevel_m: float = 0.006
-    bevel_height_m: float = 0.0015
-    taper_m: float = 0.01
-    mass_kg: float = 0.05
-    friction: float = 0.4
-
-
-def add_egg(client: int, spec: EggSpec, position: tuple[float, float, float]) -> int:
+def add_egg(client: int, spec: EggSpec, position: tuple[float, float, float],
+            orientation_xyzw=(0.0, 0.0, 0.0, 1.0)) -> int:
     """Egg with its bottom at ``position``."""
     rings = [(spec.radius_m - spec.bevel_m, 0.0), (spec.radius_m, spec.bevel_height_m),
              (spec.radius_m - spec.taper_m, spec.thickness_m)]
@@ -209,7 +181,7 @@ def add_egg(client: int, spec: EggSpec, position: tuple[float, float, float]) ->
                                       physicsClientId=client)
     body = pybullet.createMultiBody(
         spec.mass_kg, collision, white, (position[0], position[1], position[2] + spec.thickness_m / 2),
-        **_drawing_links([yolk]), physicsClientId=client)
+        orientation_xyzw, **_drawing_links([yolk]), physicsClientId=client)
     return _finish(client, body, spec.friction)
 
 
@@ -225,22 +197,6 @@ def _hull_indices(rings: int, segments: int) -> list[int]:
     for k in range(1, segments - 1):
         indices += [0, k + 1, k, top, top + k, top + k + 1]
     return indices
-
-
-@dataclass(frozen=True)
-class SpatulaSpec:
-    """A turner: a wedge blade (thin front edge along +x), a neck rising at the back, and a
-    handle up to the grasp point. Dimensions [m]."""
-
-    blade_length_m: float = 0.08
-    blade_width_m: float = 0.08
-    front_thickness_m: float = 0.0005
-    back_thickness_m: float = 0.003
-    handle_rise_rad: float = 0.7
-    handle_length_m: float = 0.20
-    mass_kg: float = 0.12
-    friction: float = 0.25
-    rgba: tuple[float, float, float, float] = (0.15, 0.35, 0.85, 1.0)
 
 
 def add_spatula(client: int, spec: SpatulaSpec, position: tuple[float, float, float],
@@ -279,28 +235,14 @@ def add_spatula(client: int, spec: SpatulaSpec, position: tuple[float, float, fl
     return _finish(client, body, spec.friction, links=2)
 
 
-def spatula_grip_local(spec: SpatulaSpec) -> np.ndarray:
-    """The grasp point near the handle's end, in the spatula's (blade) frame [m]."""
-    rise = spec.handle_rise_rad
-    reach = spec.handle_length_m * 0.85
-    return np.array([-spec.blade_length_m / 2 - 0.01 - math.cos(rise) * reach, 0.0,
-                     0.024 + math.sin(rise) * reach])
-
 
 def _wedge_indices() -> list[int]:
     return [0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4, 2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6,
             1, 3, 5, 3, 7, 5]
 
 
-@dataclass(frozen=True)
-class DishSpec:
-    radius_m: float = 0.10
-    thickness_m: float = 0.006
-    friction: float = 0.7
-    rgba: tuple[float, float, float, float] = (0.55, 0.75, 0.95, 1.0)
-
-
-def add_dish(client: int, spec: DishSpec, position: tuple[float, float, float]) -> int:
+def add_dish(client: int, spec: DishSpec, position: tuple[float, float, float],
+             orientation_xyzw=(0.0, 0.0, 0.0, 1.0)) -> int:
     """A flat plate, fixed on the table, its underside at ``position``."""
     collision = pybullet.createCollisionShape(pybullet.GEOM_CYLINDER, radius=spec.radius_m,
                                               height=spec.thickness_m, physicsClientId=client)
@@ -309,7 +251,7 @@ def add_dish(client: int, spec: DishSpec, position: tuple[float, float, float]) 
                                         physicsClientId=client)
     body = pybullet.createMultiBody(0.0, collision, visual,
                                     (position[0], position[1], position[2] + spec.thickness_m / 2),
-                                    physicsClientId=client)
+                                    orientation_xyzw, physicsClientId=client)
     return _finish(client, body, spec.friction)
 
 
@@ -326,23 +268,8 @@ def add_box(client: int, half_extents: tuple[float, float, float], mass_kg: floa
     return _finish(client, body, friction)
 
 
-@dataclass(frozen=True)
-class BendingSheetSpec:
-    """A plastic sheet held along its −y edge: a strip ``held_m`` long that the hand holds, and
-    a leaf, the rest, hinged to it about x. The hinge lumps the sheet's bending into one joint
-    that holds its shape up to ``bend_torque_nm`` [N·m] and gives beyond it, up to ``max_bend_rad``
-    either way, so a leading edge pushed against an edge bends aside instead of stopping the hand."""
-
-    half_extents_m: tuple[float, float, float] = (0.09, 0.13, 0.0005)
-    held_m: float = 0.04
-    mass_kg: float = 0.03
-    bend_torque_nm: float = 0.3
-    max_bend_rad: float = 0.5
-    friction: float = 0.3
-    rgba: tuple[float, float, float, float] = (0.85, 0.12, 0.1, 1.0)
-
-
-def add_bending_sheet(client: int, spec: BendingSheetSpec, position: tuple[float, float, float]) -> int:
+def add_bending_sheet(client: int, spec: BendingSheetSpec, position: tuple[float, float, float],
+                      orientation_xyzw=(0.0, 0.0, 0.0, 1.0)) -> int:
     """The body's frame is the flat sheet's centre; link 0 is the leaf."""
     half_x, half_y, half_z = spec.half_extents_m
     leaf_half_y = half_y - spec.held_m / 2
@@ -361,7 +288,7 @@ def add_bending_sheet(client: int, spec: BendingSheetSpec, position: tuple[float
     # The base's inertial frame stays at the body's frame (PyBullet reports a body's pose at it);
     # the held strip's mass is small and always in the hand.
     body = pybullet.createMultiBody(
-        held_mass, held_collision, held_visual, position,
+        held_mass, held_collision, held_visual, position, orientation_xyzw,
         linkMasses=[spec.mass_kg - held_mass], linkCollisionShapeIndices=[leaf_collision],
         linkVisualShapeIndices=[leaf_visual], linkPositions=[(0, hinge_y, 0)],
         linkOrientations=[(0, 0, 0, 1)], linkInertialFramePositions=[(0, leaf_half_y, 0)],
@@ -372,28 +299,6 @@ def add_bending_sheet(client: int, spec: BendingSheetSpec, position: tuple[float
     pybullet.changeDynamics(body, 0, jointLowerLimit=-spec.max_bend_rad, jointUpperLimit=spec.max_bend_rad,
                             physicsClientId=client)
     return _finish(client, body, spec.friction, links=1)
-
-
-@dataclass(frozen=True)
-class FolderSpec:
-    """A paper folder: a back sheet, and a front sheet joined to it along the closed edge (+y)
-    and sprung open by ``gap_m`` at the opening, where the back sheet's lip of ``lip_m`` sticks
-    out beyond the front; the front sheet's edge flares up by ``flare_rad`` over ``flare_m`` and
-    the lip's edge curls down by as much over ``lip_curl_m``, as paper does where it was bent.
-    The body's frame sits at the middle of the back sheet's opening edge, +y into the folder, +z
-    out of its front."""
-
-    width_m: float = 0.19
-    length_m: float = 0.23
-    lip_m: float = 0.025
-    gap_m: float = 0.005
-    flare_m: float = 0.012
-    flare_rad: float = 0.5
-    lip_curl_m: float = 0.008
-    sheet_thickness_m: float = 0.001
-    mass_kg: float = 0.05
-    friction: float = 0.3
-    rgba: tuple[float, float, float, float] = (0.1, 0.6, 0.25, 1.0)
 
 
 def add_folder(client: int, spec: FolderSpec, position: tuple[float, float, float],
@@ -422,3 +327,75 @@ def add_folder(client: int, spec: FolderSpec, position: tuple[float, float, floa
                  pybullet.getQuaternionFromEuler([0, math.pi / 2, 0])),
     ]
     return add_compound(client, pieces, pieces, spec.mass_kg, position, orientation_xyzw, spec.friction)
+
+
+def add_cylinder(client: int, spec: CylinderSpec, position: tuple[float, float, float],
+                 orientation_xyzw=(0.0, 0.0, 0.0, 1.0)) -> int:
+    """A cylinder (or disc) standing on its bottom's centre at ``position``."""
+    pieces = [cylinder(spec.radius_m, spec.height_m, (0, 0, spec.height_m / 2), spec.rgba)]
+    return add_compound(client, pieces, pieces, spec.mass_kg, position, orientation_xyzw, spec.friction)
+
+
+def add_tray(client: int, spec: TraySpec, position: tuple[float, float, float],
+             orientation_xyzw=(0.0, 0.0, 0.0, 1.0)) -> int:
+    """A base plate with a 3 mm rim on its four sides, its bottom's centre at ``position``."""
+    half_x, half_y = spec.half_extents_m
+    rim_z = spec.thickness_m + spec.rim_height_m / 2
+    half_rim = spec.rim_height_m / 2
+    pieces = [box((half_x, half_y, spec.thickness_m / 2), (0, 0, spec.thickness_m / 2), rgba=spec.rgba),
+              box((0.0015, half_y, half_rim), (half_x - 0.0015, 0, rim_z), rgba=spec.rgba),
+              box((0.0015, half_y, half_rim), (-half_x + 0.0015, 0, rim_z), rgba=spec.rgba),
+              box((half_x, 0.0015, half_rim), (0, half_y - 0.0015, rim_z), rgba=spec.rgba),
+              box((half_x, 0.0015, half_rim), (0, -half_y + 0.0015, rim_z), rgba=spec.rgba)]
+    return add_compound(client, pieces, pieces, spec.mass_kg, position, orientation_xyzw, spec.friction)
+
+
+def add_urdf(client: int, spec: UrdfSpec, position: tuple[float, float, float],
+             orientation_xyzw=(0.0, 0.0, 0.0, 1.0)) -> int:
+    body = pybullet.loadURDF(spec.file, position, orientation_xyzw, useFixedBase=spec.fixed,
+                             globalScaling=spec.scale, physicsClientId=client)
+    return _finish(client, body, spec.friction, links=pybullet.getNumJoints(body, physicsClientId=client))
+
+
+def add_mesh(client: int, spec: MeshSpec, position: tuple[float, float, float],
+             orientation_xyzw=(0.0, 0.0, 0.0, 1.0)) -> int:
+    scale = [spec.scale] * 3
+    collision = pybullet.createCollisionShape(pybullet.GEOM_MESH, fileName=spec.file, meshScale=scale,
+                                              physicsClientId=client)
+    visual = pybullet.createVisualShape(pybullet.GEOM_MESH, fileName=spec.file, meshScale=scale,
+                                        rgbaColor=spec.rgba, physicsClientId=client)
+    body = pybullet.createMultiBody(spec.mass_kg, collision, visual, position, orientation_xyzw,
+                                    physicsClientId=client)
+    return _finish(client, body, spec.friction)
+
+
+def _add_box_spec(client: int, spec: BoxSpec, position, orientation_xyzw=(0.0, 0.0, 0.0, 1.0)) -> int:
+    return add_box(client, spec.half_extents_m, spec.mass_kg, position, orientation_xyzw, spec.rgba,
+                   spec.friction)
+
+
+Builder = Callable[..., int]  # (client, spec, position, orientation_xyzw) -> body id
+BUILDERS: dict[str, Builder] = {
+    "box": _add_box_spec, "sheet": _add_box_spec, "cylinder": add_cylinder, "disc": add_cylinder,
+    "tray": add_tray, "pan": add_pan, "lid": add_lid, "folder": add_folder, "bending_sheet": add_bending_sheet,
+    "spatula": add_spatula, "egg": add_egg, "dish": add_dish, "urdf": add_urdf, "mesh": add_mesh,
+}
+
+
+def apply_surface(client: int, body: int, lateral: float | None = None, spinning: float | None = None,
+                  rolling: float | None = None, restitution: float | None = None) -> None:
+    """Friction (lateral, spinning, rolling) and restitution on every link of a body."""
+    values = {"lateralFriction": lateral, "spinningFriction": spinning, "rollingFriction": rolling,
+              "restitution": restitution}
+    given = {key: float(value) for key, value in values.items() if value is not None}
+    if given:
+        for link in range(-1, pybullet.getNumJoints(body, physicsClientId=client)):
+            pybullet.changeDynamics(body, link, **given, physicsClientId=client)
+
+
+def apply_texture(client: int, body: int, image: Path) -> None:
+    """An image wrapped on every link of a body (its colours turned white so the image shows)."""
+    texture = pybullet.loadTexture(str(image), physicsClientId=client)
+    for link in range(-1, pybullet.getNumJoints(body, physicsClientId=client)):
+        pybullet.changeVisualShape(body, link, textureUniqueId=texture, rgbaColor=(1, 1, 1, 1),
+                                   physicsClientId=client)

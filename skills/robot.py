@@ -24,6 +24,10 @@ class Arm(Protocol):
     name: str
     kinematics: ArmKinematics
 
+    @property
+    def grip_force_n(self) -> float:
+        """The pull its usual grip holds before the object slips [N]: the robot's own setting."""
+
     def joint_positions_rad(self) -> np.ndarray:
         """Measured joint angles."""
 

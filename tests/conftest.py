@@ -1,13 +1,15 @@
 """Fixtures shared across the test packages."""
 
+from contextlib import contextmanager
 from dataclasses import replace
 from pathlib import Path
 
 import py_trees
 import pytest
 
-from executive.loader import load_task
+from executive.loader import load_task, read_scene
 from executive.runner import RunOptions, run_task
+from executive.worlds import build_world
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -29,3 +31,17 @@ def lid_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("lid_run")
     task = replace(load_task(ROOT / "trees" / "tasks" / "lid_on_pan.yaml"), perception="oracle")
     return run_task(task, RunOptions(seed=2, out_dir=out))
+
+
+@pytest.fixture(scope="session")
+def scene_world():
+    """scene_world(NAME, SEED, fixed_draws=None): a context giving the shipped scene (or scene
+    file) built for the seed, as (world, evaluation); the simulator closed after."""
+    @contextmanager
+    def built(name, seed, fixed_draws=None):
+        world, evaluation, _ = build_world(read_scene(name), seed, fixed_draws)
+        try:
+            yield world, evaluation
+        finally:
+            evaluation.close()
+    return built

@@ -29,7 +29,7 @@ class OneTickSkill:
 
 
 @dataclass
-class RecordingScene:
+class RecordingWorld:
     calls: list = field(default_factory=list)
 
     def skill(self, name, theta=None):
@@ -53,8 +53,8 @@ def scoop_step():
 
 
 def test_skill_runs_with_the_steps_theta_and_recovery_with_its_own_defaults():
-    step, scene = scoop_step(), RecordingScene()
-    context = RunContext(scene=scene, eye=None)
+    step, scene = scoop_step(), RecordingWorld()
+    context = RunContext(world=scene, eye=None)
     board = step_blackboard(py_trees.behaviours.Success(name="policy"), step, writes=("theta", "attempt"))
     board.theta, board.attempt = np.array([0.03, -0.02]), 2
     skill = SkillAction("scoop", step, context, "scoop")
@@ -67,24 +67,20 @@ def test_skill_runs_with_the_steps_theta_and_recovery_with_its_own_defaults():
 
 
 def test_recovery_is_skipped_before_the_first_attempt():
-    step, scene = scoop_step(), RecordingScene()
+    step, scene = scoop_step(), RecordingWorld()
     board = step_blackboard(py_trees.behaviours.Success(name="policy"), step, writes=("attempt",))
     board.attempt = 1
-    recovery = RecoveryAction("recover", step, RunContext(scene=scene, eye=None))
+    recovery = RecoveryAction("recover", step, RunContext(world=scene, eye=None))
     recovery.tick_once()
     assert recovery.status is Status.SUCCESS and scene.calls == []
 
 
 
 @dataclass
-class ClockedScene:
-    """A scene whose station has only a clock (the check reads the time, nothing else)."""
+class ClockedWorld:
+    """A world with only a clock (the check reads the time, nothing else)."""
 
-    @dataclass
-    class Station:
-        time_s: float = 0.0
-
-    station: Station = field(default_factory=Station)
+    time_s: float = 0.0
 
 
 @dataclass
@@ -125,16 +121,16 @@ def tick_check(check, scene, max_ticks=40, seconds_per_tick=0.05):
     for _ in range(max_ticks):
         check.tick_once()
         statuses.append(check.status)
-        scene.station.time_s += seconds_per_tick
+        scene.time_s += seconds_per_tick
         if check.status is not Status.RUNNING:
             break
     return statuses
 
 
 def test_a_check_that_cannot_tell_looks_again_on_later_frames_then_decides():
-    step, scene = bound_scoop_step(), ClockedScene()
+    step, scene = bound_scoop_step(), ClockedWorld()
     eye = ScriptedEye([cannot_tell(), seen(Relation.ONE_WAY_DOWN, 0.005, 0.004)])
-    context = RunContext(scene=scene, eye=eye)
+    context = RunContext(world=scene, eye=eye)
     check = HierarchyCheck("check", step, context)
     first_attempt(step)
     statuses = tick_check(check, scene)
@@ -146,9 +142,9 @@ def test_a_check_that_cannot_tell_looks_again_on_later_frames_then_decides():
 
 
 def test_a_check_that_never_can_tell_fails_after_its_looks_with_the_reason():
-    step, scene = bound_scoop_step(), ClockedScene()
+    step, scene = bound_scoop_step(), ClockedWorld()
     eye = ScriptedEye([cannot_tell()] * 5)
-    context = RunContext(scene=scene, eye=eye)
+    context = RunContext(world=scene, eye=eye)
     check = HierarchyCheck("check", step, context)
     first_attempt(step)
     assert tick_check(check, scene)[-1] is Status.FAILURE
@@ -158,9 +154,9 @@ def test_a_check_that_never_can_tell_fails_after_its_looks_with_the_reason():
 
 
 def test_an_aligned_reading_within_its_bound_of_delta0_is_a_miss():
-    step, scene = bound_scoop_step(), ClockedScene()
+    step, scene = bound_scoop_step(), ClockedWorld()
     eye = ScriptedEye([seen(Relation.ONE_WAY_DOWN, 0.015, 0.008)])  # 15 ± 8 mm against 20 mm
-    check = HierarchyCheck("check", step, RunContext(scene=scene, eye=eye))
+    check = HierarchyCheck("check", step, RunContext(world=scene, eye=eye))
     first_attempt(step)
     assert tick_check(check, scene) == [Status.FAILURE]
     assert check.blackboard.delta_bound_m == 0.008 and "15 ± 8 mm" in check.feedback_message

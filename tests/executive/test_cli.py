@@ -7,6 +7,8 @@ from pathlib import Path
 
 import pytest
 
+from trees import shipped_tasks
+
 ROOT = Path(__file__).resolve().parents[2]
 
 
@@ -130,11 +132,28 @@ def test_a_runs_log_is_read_viewed_and_exported_where_pybullet_cannot_be_importe
     def blocked(*args):
         return subprocess.run([sys.executable, "-m", "executive", *args], cwd=tmp_path, capture_output=True,
                               text=True, timeout=120, env=env)
-    ops = blocked("ops")  # the block bites: what reads tasks needs the simulator, and says so
-    assert ops.returncode == 2 and "the simulator cannot be loaded" in ops.stderr and "Traceback" not in ops.stderr
+    ran = blocked("run", "lid_on_pan")  # the block bites: running needs the simulator, and says so
+    assert ran.returncode == 2 and "the simulator cannot be loaded" in ran.stderr and "Traceback" not in ran.stderr
     inspected = blocked("inspect", log)
     assert inspected.returncode == 0 and "cover_pot" in inspected.stdout, inspected.stderr
     viewed = blocked("view", log, "-o", str(tmp_path / "view.html"))
     assert viewed.returncode == 0 and (tmp_path / "view.html").stat().st_size > 0, viewed.stderr
     exported = blocked("export", log, "--format", "btlog", "-o", str(tmp_path / "tree.btlog"))
     assert exported.returncode == 0 and (tmp_path / "tree.btlog").read_bytes()[:4], exported.stderr
+
+
+def test_tasks_and_scenes_are_checked_where_pybullet_cannot_be_imported(tmp_path):
+    """validate, ops and skills read YAML and the skill library only: no simulator."""
+    blocker = tmp_path / "blocked"
+    blocker.mkdir()
+    (blocker / "pybullet.py").write_text("raise ImportError('pybullet is blocked for this test')\n")
+    env = {**os.environ, "PYTHONPATH": str(blocker)}
+
+    def blocked(*args):
+        return subprocess.run([sys.executable, "-m", "executive", *args], cwd=tmp_path, capture_output=True,
+                              text=True, timeout=120, env=env)
+    validated = blocked("validate", *(str(path) for path in shipped_tasks().values()))
+    assert validated.returncode == 0 and validated.stdout.count(": ok (") == len(shipped_tasks()), validated.stderr
+    assert blocked("ops").stdout.count("Op.") == 8
+    skills = blocked("skills", "egg_spatula")
+    assert skills.returncode == 0 and "shake_pan" in skills.stdout and "recovery for scoop" in skills.stdout

@@ -1,7 +1,7 @@
 """The policy loops ticked with scripted children, as py_trees' own tests tick theirs: status
 tick by tick, Θ and ε after every attempt, the bound on attempts, the sim-time timeout."""
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 import py_trees
@@ -17,13 +17,10 @@ from perception.hierarchy import Relation
 
 
 @dataclass
-class Clock:
+class FakeWorld:
+    """A world with only a clock (the loops read the time, nothing else)."""
+
     time_s: float = 0.0
-
-
-@dataclass
-class FakeScene:
-    station: Clock = field(default_factory=Clock)
 
 
 class ScriptedAttempt(py_trees.behaviour.Behaviour):
@@ -69,7 +66,7 @@ def tick_until_done(loop, context, max_ticks=100, seconds_per_tick=0.0):
     for _ in range(max_ticks):
         loop.tick_once()
         statuses.append(loop.status)
-        context.scene.station.time_s += seconds_per_tick
+        context.world.time_s += seconds_per_tick
         if loop.status is not Status.RUNNING:
             break
     return statuses
@@ -77,7 +74,7 @@ def tick_until_done(loop, context, max_ticks=100, seconds_per_tick=0.0):
 
 def test_alg1_updates_theta_by_each_delta_until_aligned():
     step = make_step("scoop", theta0=0.0, eta=0.5, max_attempts=5)
-    context = RunContext(scene=FakeScene(), eye=None)
+    context = RunContext(world=FakeWorld(), eye=None)
     script = [(Relation.INDEPENDENT, [0.08], Status.FAILURE), (Relation.ONE_WAY_DOWN, [0.03], Status.FAILURE),
               (Relation.ONE_WAY_DOWN, [0.01], Status.SUCCESS)]
     loop = PolicyLoop("loop", ScriptedAttempt(step, script), step, context, "alg1")
@@ -90,7 +87,7 @@ def test_alg1_updates_theta_by_each_delta_until_aligned():
 
 def test_alg2_steps_theta_by_epsilon_the_way_the_state_says():
     step = make_step("insert", theta0=-6.0, eta=0.0, epsilon0=3.0, eta_epsilon=0.5, epsilon_min=0.5)
-    context = RunContext(scene=FakeScene(), eye=None)
+    context = RunContext(world=FakeWorld(), eye=None)
     script = [(Relation.ONE_WAY_DOWN, None, Status.FAILURE), (Relation.ONE_WAY_UP, None, Status.FAILURE),
               (Relation.MUTUAL, None, Status.SUCCESS)]
     loop = PolicyLoop("loop", ScriptedAttempt(step, script), step, context, "alg2")
@@ -100,7 +97,7 @@ def test_alg2_steps_theta_by_epsilon_the_way_the_state_says():
 
 def test_loop_fails_when_attempts_run_out():
     step = make_step("scoop", max_attempts=3)
-    context = RunContext(scene=FakeScene(), eye=None)
+    context = RunContext(world=FakeWorld(), eye=None)
     script = [(Relation.INDEPENDENT, [0.05], Status.FAILURE)] * 4
     loop = PolicyLoop("loop", ScriptedAttempt(step, script), step, context, "alg1")
     assert tick_until_done(loop, context)[-1] is Status.FAILURE
@@ -110,7 +107,7 @@ def test_loop_fails_when_attempts_run_out():
 
 def test_loop_fails_on_simulated_time_not_wall_time():
     step = make_step("scoop", max_attempts=50, timeout_s=10.0)
-    context = RunContext(scene=FakeScene(), eye=None)
+    context = RunContext(world=FakeWorld(), eye=None)
     script = [(Relation.INDEPENDENT, [0.05], Status.FAILURE)] * 50
     loop = PolicyLoop("loop", ScriptedAttempt(step, script), step, context, "alg1")
     statuses = tick_until_done(loop, context, seconds_per_tick=2.0)
@@ -121,7 +118,7 @@ def test_loop_fails_on_simulated_time_not_wall_time():
 
 def test_open_loop_baseline_makes_one_attempt():
     step = make_step("scoop", max_attempts=5)
-    context = RunContext(scene=FakeScene(), eye=None, recovery=False)
+    context = RunContext(world=FakeWorld(), eye=None, recovery=False)
     script = [(Relation.INDEPENDENT, [0.05], Status.FAILURE)] * 5
     loop = PolicyLoop("loop", ScriptedAttempt(step, script), step, context, "alg1")
     assert tick_until_done(loop, context)[-1] is Status.FAILURE
@@ -130,7 +127,7 @@ def test_open_loop_baseline_makes_one_attempt():
 
 def test_a_failed_skill_repeats_with_the_same_theta():
     step = make_step("scoop", theta0=0.2, max_attempts=2)
-    context = RunContext(scene=FakeScene(), eye=None)
+    context = RunContext(world=FakeWorld(), eye=None)
     script = [(None, None, Status.FAILURE), (Relation.ONE_WAY_DOWN, [0.0], Status.SUCCESS)]
     loop = PolicyLoop("loop", ScriptedAttempt(step, script), step, context, "alg1")
     assert tick_until_done(loop, context)[-1] is Status.SUCCESS
@@ -142,7 +139,7 @@ def test_group_redoes_its_steps_and_their_loops_keep_what_they_learnt():
     from executive.specs import GroupSpec
 
     step = make_step("scoop", theta0=0.0, eta=1.0, max_attempts=2)
-    context = RunContext(scene=FakeScene(), eye=None)
+    context = RunContext(world=FakeWorld(), eye=None)
     script = [(Relation.INDEPENDENT, [0.05], Status.FAILURE), (Relation.INDEPENDENT, [0.02], Status.FAILURE),
               (Relation.ONE_WAY_DOWN, [0.0], Status.SUCCESS)]
     loop = PolicyLoop("loop", ScriptedAttempt(step, script), step, context, "alg1")
@@ -160,7 +157,7 @@ def test_group_without_recovery_does_not_restart():
     from executive.specs import GroupSpec
 
     step = make_step("scoop", max_attempts=2)
-    context = RunContext(scene=FakeScene(), eye=None, recovery=False)
+    context = RunContext(world=FakeWorld(), eye=None, recovery=False)
     script = [(Relation.INDEPENDENT, [0.05], Status.FAILURE)] * 4
     loop = PolicyLoop("loop", ScriptedAttempt(step, script), step, context, "alg1")
     group = GroupRetry("group", py_trees.composites.Sequence("steps", memory=True, children=[loop]),
@@ -185,7 +182,7 @@ class CannotTellAttempt(ScriptedAttempt):
 
 def test_a_miss_the_camera_could_not_tell_leaves_theta_and_epsilon_as_they_were():
     step = make_step("insert", theta0=-6.0, eta=0.5, epsilon0=3.0, eta_epsilon=0.5, epsilon_min=0.5)
-    context = RunContext(scene=FakeScene(), eye=None)
+    context = RunContext(world=FakeWorld(), eye=None)
     script = [(None, None, Status.FAILURE), (Relation.ONE_WAY_DOWN, None, Status.FAILURE),
               (Relation.MUTUAL, None, Status.SUCCESS)]
     loop = PolicyLoop("loop", CannotTellAttempt(step, script), step, context, "alg2")

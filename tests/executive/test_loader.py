@@ -26,7 +26,7 @@ def test_the_eight_operations_load_once_each():
 def test_every_task_loads_and_builds_a_py_trees_tree(path):
     py_trees.blackboard.Blackboard.clear()
     task = load_task(path)
-    root = build_tree(task, RunContext(scene=None, eye=None))
+    root = build_tree(task, RunContext(world=None, eye=None))
     drawing = py_trees.display.unicode_tree(root)
     for step in task.steps:
         assert step.id in drawing

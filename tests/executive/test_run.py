@@ -140,11 +140,11 @@ def test_every_shipped_task_decides_without_reading_the_simulators_state(tmp_pat
 
 
 def test_an_exception_inside_a_run_ends_it_as_an_error_outcome_with_its_message(tmp_path, monkeypatch):
-    from sims.scenes import lid_pan
+    from sims.world import PyBulletWorld
 
-    def broken(self, standoff_m=None):
+    def broken(self, name, theta=None):
         raise RuntimeError("the hand's driver stopped answering")
-    monkeypatch.setattr(lid_pan.LidPanScene, "place_lid", broken)
+    monkeypatch.setattr(PyBulletWorld, "skill", broken)
     py_trees.blackboard.Blackboard.clear()
     result = run_task(load_task(ROOT / "trees" / "tasks" / "lid_on_pan.yaml"),
                       RunOptions(seed=2, out_dir=tmp_path / "run", save_frames=False))

@@ -38,13 +38,16 @@ def test_every_shipped_file_names_its_schema_and_passes_it(kind):
         assert list(check.iter_errors(yaml.safe_load(path.read_text(encoding="utf-8")))) == [], path
 
 
-def test_the_task_schema_refuses_a_mistyped_key_and_an_unknown_skill():
+def test_the_task_schema_refuses_a_mistyped_key_and_an_unknown_operation():
+    """Skills and regions are the scene file's, so the schema only suggests them (examples);
+    keys and operations it knows."""
     task = yaml.safe_load((ROOT / "trees" / "tasks" / "lid_on_pan.yaml").read_text(encoding="utf-8"))
     check = validator("task")
     task["steps"][0]["skil"] = task["steps"][0].pop("skill")
     assert any("skil" in error.message for error in check.iter_errors(task))
     task["steps"][0]["skill"] = task["steps"][0].pop("skil")
-    task["steps"][0]["skill"] = "juggle"
+    assert not list(check.iter_errors(task))
+    task["steps"][0]["op"] = "juggle"
     assert any("juggle" in error.message for error in check.iter_errors(task))
 
 

@@ -4,7 +4,6 @@ import numpy as np
 import pytest
 
 from perception.segment import best_label_match_shift, colour_labels, reference_colours, segment_deformable, trimap
-from sims.scenes.egg_spatula import EggSpatulaScene, sample_params
 from skills.skill import SkillStatus
 
 
@@ -12,30 +11,28 @@ def iou(a, b):
     return (a & b).sum() / (a | b).sum()
 
 
-def visible_egg(scene, frame):
-    return frame.body_id == scene.station.body("egg")
+def visible_egg(station, frame):
+    return frame.body_id == station.body("egg")
 
 
 FRAME_EVERY_STEPS = 12  # 10 frames/s at the 120 Hz control rate
 
 
 @pytest.fixture(scope="module")
-def scoop_frames():
+def scoop_frames(scene_world):
     """A frame every 0.1 s through a scoop and a lift (seed 1, a push long enough to get it)."""
-    scene = EggSpatulaScene(sample_params(np.random.default_rng(1)))
-    frames = [scene.station.render()]
-    try:
-        for skill in (scene.scoop(-0.1), scene.lift(0.08)):
+    with scene_world("egg_spatula", 1, {"grip_offset": -0.005}) as (world, _):  # held 5 mm nearer the blade
+        station = world.station  # segmented renders: the ground truth this test scores against
+        frames = [station.render()]
+        for skill in (world.skill("scoop", -0.1), world.skill("lift", 0.08)):
             skill.start()
             for step in range(3000):
                 if skill.step().status is not SkillStatus.RUNNING:
                     break
-                scene.station.step_control()
+                world.step_control()
                 if step % FRAME_EVERY_STEPS == 0:
-                    frames.append(scene.station.render())
-        return [(frame, visible_egg(scene, frame)) for frame in frames]
-    finally:
-        scene.station.close()
+                    frames.append(station.render())
+        return [(frame, visible_egg(station, frame)) for frame in frames]
 
 
 def test_graph_cuts_follow_the_egg_through_a_scoop(scoop_frames):

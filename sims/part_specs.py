@@ -1,0 +1,238 @@
+"""The parts scenes are assembled from, as data: each kind's fields with their defaults, the
+frame its pose places, and its grip anchors. No simulation here (sims.parts builds them), so
+the task loader can check a scene file without PyBullet.
+
+Dimensions [m], masses [kg] (0: fixed in place), colours RGBA in [0, 1], friction coefficients
+without unit.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+from skills.scene import PartKind
+
+
+@dataclass(frozen=True)
+class PanSpec:
+    """A frying pan or a pot: flat bottom, a rim of boxes leaning out by ``rim_lean_rad`` (0 for
+    a pot's wall), a handle along +y of its frame (none when ``handle_length_m`` is 0)."""
+
+    radius_m: float = 0.16
+    bottom_thickness_m: float = 0.004
+    rim_height_m: float = 0.03
+    rim_lean_rad: float = 0.35
+    handle_length_m: float = 0.16
+    mass_kg: float = 0.8
+    friction: float = 0.4
+    rgba: tuple[float, float, float, float] = (0.18, 0.18, 0.2, 1.0)
+    segments: int = 28
+
+
+@dataclass(frozen=True)
+class LidSpec:
+    """A pot lid: a disc, a ring underneath that seats inside the pot's wall, a knob on top.
+    The body's frame is the disc's bottom centre."""
+
+    radius_m: float = 0.10
+    ring_radius_m: float = 0.087
+    knob_height_m: float = 0.03
+    mass_kg: float = 0.5
+    friction: float = 0.6
+    rgba: tuple[float, float, float, float] = (0.85, 0.85, 0.3, 1.0)
+
+
+@dataclass(frozen=True)
+class EggSpec:
+    """A fried egg: a disc whose edge is bevelled underneath (a thin, lifting rim) and tapered
+    on top, with a yolk. radius_m is the widest radius, at bevel_height_m above the bottom."""
+
+    radius_m: float = 0.04
+    thickness_m: float = 0.006
+    bevel_m: float = 0.006
+    bevel_height_m: float = 0.0015
+    taper_m: float = 0.01
+    mass_kg: float = 0.05
+    friction: float = 0.4
+
+
+@dataclass(frozen=True)
+class SpatulaSpec:
+    """A turner: a wedge blade (thin front edge along +x), a neck rising at the back, and a
+    handle up to the grasp point. Dimensions [m]."""
+
+    blade_length_m: float = 0.08
+    blade_width_m: float = 0.08
+    front_thickness_m: float = 0.0005
+    back_thickness_m: float = 0.003
+    handle_rise_rad: float = 0.7
+    handle_length_m: float = 0.20
+    mass_kg: float = 0.12
+    friction: float = 0.25
+    rgba: tuple[float, float, float, float] = (0.15, 0.35, 0.85, 1.0)
+
+
+@dataclass(frozen=True)
+class DishSpec:
+    radius_m: float = 0.10
+    thickness_m: float = 0.006
+    friction: float = 0.7
+    rgba: tuple[float, float, float, float] = (0.55, 0.75, 0.95, 1.0)
+
+
+@dataclass(frozen=True)
+class BendingSheetSpec:
+    """A plastic sheet held along its −y edge: a strip ``held_m`` long that the hand holds, and
+    a leaf, the rest, hinged to it about x. The hinge lumps the sheet's bending into one joint
+    that holds its shape up to ``bend_torque_nm`` [N·m] and gives beyond it, up to ``max_bend_rad``
+    either way, so a leading edge pushed against an edge bends aside instead of stopping the hand."""
+
+    half_extents_m: tuple[float, float, float] = (0.09, 0.13, 0.0005)
+    held_m: float = 0.04
+    mass_kg: float = 0.03
+    bend_torque_nm: float = 0.3
+    max_bend_rad: float = 0.5
+    friction: float = 0.3
+    rgba: tuple[float, float, float, float] = (0.85, 0.12, 0.1, 1.0)
+
+
+@dataclass(frozen=True)
+class FolderSpec:
+    """A paper folder: a back sheet, and a front sheet joined to it along the closed edge (+y)
+    and sprung open by ``gap_m`` at the opening, where the back sheet's lip of ``lip_m`` sticks
+    out beyond the front; the front sheet's edge flares up by ``flare_rad`` over ``flare_m`` and
+    the lip's edge curls down by as much over ``lip_curl_m``, as paper does where it was bent.
+    The body's frame sits at the middle of the back sheet's opening edge, +y into the folder, +z
+    out of its front."""
+
+    width_m: float = 0.19
+    length_m: float = 0.23
+    lip_m: float = 0.025
+    gap_m: float = 0.005
+    flare_m: float = 0.012
+    flare_rad: float = 0.5
+    lip_curl_m: float = 0.008
+    sheet_thickness_m: float = 0.001
+    mass_kg: float = 0.05
+    friction: float = 0.3
+    rgba: tuple[float, float, float, float] = (0.1, 0.6, 0.25, 1.0)
+
+
+@dataclass(frozen=True)
+class BoxSpec:
+    """A box, or a sheet when one half extent is a fraction of a millimetre. Its frame is its
+    centre; mass 0 fixes it in place."""
+
+    half_extents_m: tuple[float, float, float] = (0.05, 0.05, 0.05)
+    mass_kg: float = 0.1
+    friction: float = 0.5
+    rgba: tuple[float, float, float, float] = (0.8, 0.8, 0.8, 1.0)
+
+
+@dataclass(frozen=True)
+class CylinderSpec:
+    """A cylinder along its z, or a disc when short (a coaster, a cookie). Its frame is its
+    bottom's centre; mass 0 fixes it in place."""
+
+    radius_m: float = 0.04
+    height_m: float = 0.01
+    mass_kg: float = 0.05
+    friction: float = 0.5
+    rgba: tuple[float, float, float, float] = (0.8, 0.8, 0.8, 1.0)
+
+
+@dataclass(frozen=True)
+class TraySpec:
+    """A flat tray or baking sheet: a base plate with a low rim on its four sides. Its frame is
+    the base's bottom centre; mass 0 fixes it in place."""
+
+    half_extents_m: tuple[float, float] = (0.12, 0.16)
+    thickness_m: float = 0.004
+    rim_height_m: float = 0.015
+    mass_kg: float = 0.0
+    friction: float = 0.5
+    rgba: tuple[float, float, float, float] = (0.6, 0.6, 0.62, 1.0)
+
+
+@dataclass(frozen=True)
+class UrdfSpec:
+    """A URDF file (relative to the scene file), scaled; fixed: its base stays where it is put.
+    Its frame is the URDF's base link."""
+
+    file: str = ""
+    scale: float = 1.0
+    fixed: bool = False
+    friction: float = 0.5
+
+
+@dataclass(frozen=True)
+class MeshSpec:
+    """A Wavefront OBJ file (relative to the scene file), scaled, collision as its convex hull.
+    Its frame is the mesh's origin."""
+
+    file: str = ""
+    scale: float = 1.0
+    mass_kg: float = 0.1
+    friction: float = 0.5
+    rgba: tuple[float, float, float, float] = (0.8, 0.8, 0.8, 1.0)
+
+
+def pan_handle_end(spec: PanSpec) -> np.ndarray:
+    """Where a hand holds the pan, in the pan's frame [m]."""
+    return np.array([0.0, spec.radius_m + spec.handle_length_m - 0.03, spec.rim_height_m * 0.8])
+
+
+def spatula_handle(spec: SpatulaSpec) -> np.ndarray:
+    """The grasp point near the handle's end, in the spatula's (blade) frame [m]."""
+    rise = spec.handle_rise_rad
+    reach = spec.handle_length_m * 0.85
+    return np.array([-spec.blade_length_m / 2 - 0.01 - math.cos(rise) * reach, 0.0,
+                     0.024 + math.sin(rise) * reach])
+
+
+def lid_knob(spec: LidSpec) -> np.ndarray:
+    """The knob's grip point, in the lid's frame [m]."""
+    return np.array([0.0, 0.0, spec.knob_height_m])
+
+
+@dataclass(frozen=True)
+class PartType:
+    """A part kind: its spec's dataclass, what its pose places, and its anchors (name → the
+    anchor's position in the part's frame, from its spec)."""
+
+    spec: type
+    summary: str
+    anchors: dict = None  # type: ignore[assignment]
+    files: tuple[str, ...] = ()
+
+    def kind(self, name: str) -> PartKind:
+        return PartKind(name, self.summary, {field.name: field.default for field in fields(self.spec)},
+                        tuple(self.anchors or {}), self.files)
+
+
+PART_TYPES: dict[str, PartType] = {
+    "box": PartType(BoxSpec, "a box; frame at its centre; mass 0 fixes it"),
+    "sheet": PartType(BoxSpec, "a thin box: give half_extents_m with a small z"),
+    "cylinder": PartType(CylinderSpec, "a cylinder along z; frame at its bottom centre; mass 0 fixes it"),
+    "disc": PartType(CylinderSpec, "a short cylinder; frame at its bottom centre"),
+    "tray": PartType(TraySpec, "a flat tray with a low rim; frame at its bottom centre; mass 0 fixes it"),
+    "pan": PartType(PanSpec, "a pan or a pot; frame at its bottom's underside centre, handle along +y",
+                    {"handle_end": pan_handle_end}),
+    "lid": PartType(LidSpec, "a pot lid with a knob; frame at the disc's bottom centre", {"knob": lid_knob}),
+    "folder": PartType(FolderSpec, "a paper folder with a lip; frame at the back sheet's opening edge, "
+                       "+y into it"),
+    "bending_sheet": PartType(BendingSheetSpec, "a plastic sheet that bends beyond a torque; frame at its centre"),
+    "spatula": PartType(SpatulaSpec, "a turner; frame at the blade's bottom centre, front edge +x",
+                        {"handle": spatula_handle}),
+    "egg": PartType(EggSpec, "a fried egg; its pose is its bottom's centre"),
+    "dish": PartType(DishSpec, "a flat plate fixed on the table; its pose is its underside's centre"),
+    "urdf": PartType(UrdfSpec, "a URDF file", files=("file",)),
+    "mesh": PartType(MeshSpec, "an OBJ mesh file", files=("file",)),
+}
+
+
+def part_kinds() -> dict[str, PartKind]:
+    return {name: part.kind(name) for name, part in PART_TYPES.items()}
