@@ -1,8 +1,12 @@
 """A Franka Panda from pybullet_data, mounted in the station; implements skills.robot.Arm.
 
-Joints are position-controlled with the URDF's effort limits. Holding an object is a fixed
-constraint from the grasp frame to the object at their relative pose when the grasp closes
-(the Ravens grippers' pattern); its ``max_force`` [N] is finite, so a load beyond it slips.
+Joints are position-controlled with the URDF's effort limits. A grasp holds only what both
+finger pads touch (within PAD_TOUCH_M) when it closes: then a fixed constraint from the grasp
+frame to that object at their relative pose (the Ravens grippers' pattern) holds it, its
+``max_force`` [N] finite, so a load beyond it slips; the pads stop colliding with the object
+they hold (a squeeze is not simulated), every other link of the hand still does. Fingers that
+close on nothing hold nothing. Released, the fingers open, and once they have had
+RESTORE_AFTER_PERIODS control periods to open the pads collide with the object again.
 """
 
 from __future__ import annotations
@@ -24,6 +28,9 @@ PANDA_FINGER_JOINTS = ("panda_finger_joint1", "panda_finger_joint2")
 PANDA_TOOL_FRAME = "panda_grasptarget"
 # Elbow up, wrist pointing down in front of the base.
 PANDA_REST_POSTURE_RAD = (0.0, -0.3, 0.0, -2.2, 0.0, 1.9, 0.785)
+PAD_TOUCH_M = 0.001
+FINGERS_OPEN_M = 0.08
+RESTORE_AFTER_PERIODS = 30
 
 
 @dataclass(frozen=True)
@@ -62,6 +69,8 @@ class PandaArm:
                          for i in self._arm_indices]
         self._constraint: int | None = None
         self._held: str | None = None
+        self._held_body: int | None = None
+        self._released: tuple[int, int] | None = None  # (body, control periods until its pads collide again)
         self.reset(np.asarray(PANDA_REST_POSTURE_RAD))
 
     def reset(self, q_rad: np.ndarray, finger_opening_m: float = 0.04) -> None:
@@ -94,8 +103,28 @@ class PandaArm:
                                            targetPositions=[opening_m / 2] * 2, forces=[40.0, 40.0],
                                            physicsClientId=self._client)
 
-    def grasp(self, object_name: str, max_force_n: float | None = None) -> None:
-        self.release()
+    def finger_opening_m(self) -> float:
+        states = pybullet.getJointStates(self.body_id, self._finger_indices, physicsClientId=self._client)
+        return float(sum(state[0] for state in states))
+
+    def close_fingers(self) -> None:
+        self.command_fingers(0.0)
+
+    def open_fingers(self) -> None:
+        self.command_fingers(FINGERS_OPEN_M)
+
+    def pads_touch(self, object_name: str) -> bool:
+        """Whether both finger pads are within PAD_TOUCH_M of the object (any of its links)."""
+        body = self._resolve_body(object_name)
+        pybullet.performCollisionDetection(physicsClientId=self._client)  # colliders where the joints are now
+        return all(pybullet.getClosestPoints(self.body_id, body, PAD_TOUCH_M, linkIndexA=finger,
+                                             physicsClientId=self._client)
+                   for finger in self._finger_indices)
+
+    def grasp(self, object_name: str, max_force_n: float | None = None) -> bool:
+        self._let_go()
+        if not self.pads_touch(object_name):
+            return False
         body = self._resolve_body(object_name)
         tool_position, tool_orientation = pybullet.getLinkState(
             self.body_id, self.tool_link_index, computeForwardKinematics=True,
@@ -113,12 +142,41 @@ class PandaArm:
             physicsClientId=self._client)
         force = max_force_n if max_force_n is not None else self._grasp_spec.max_force_n
         pybullet.changeConstraint(self._constraint, maxForce=force, physicsClientId=self._client)
-        self._held = object_name
+        self._set_pad_collisions(body, enabled=False)
+        if self._released is not None and self._released[0] == body:
+            self._released = None
+        self.command_fingers(self.finger_opening_m())  # hold them where the object stopped them
+        self._held, self._held_body = object_name, body
+        return True
 
     def release(self) -> None:
+        body = self._held_body
+        self._let_go()
+        if body is not None:
+            self.open_fingers()
+            self._released = (body, RESTORE_AFTER_PERIODS)
+
+    def after_control_period(self) -> None:
+        """Once released fingers have had time to open, their pads collide with the object again."""
+        if self._released is None:
+            return
+        body, periods = self._released
+        if periods > 1:
+            self._released = (body, periods - 1)
+            return
+        self._set_pad_collisions(body, enabled=True)
+        self._released = None
+
+    def _let_go(self) -> None:
         if self._constraint is not None:
             pybullet.removeConstraint(self._constraint, physicsClientId=self._client)
-        self._constraint, self._held = None, None
+        self._constraint, self._held, self._held_body = None, None, None
+
+    def _set_pad_collisions(self, body: int, enabled: bool) -> None:
+        for finger in self._finger_indices:
+            for link in range(-1, pybullet.getNumJoints(body, physicsClientId=self._client)):
+                pybullet.setCollisionFilterPair(self.body_id, body, finger, link, int(enabled),
+                                                physicsClientId=self._client)
 
     def held_object(self) -> str | None:
         return self._held

@@ -130,9 +130,14 @@ def _drawing_links(visual_shapes: list[int]) -> dict:
 
 
 def _pan_pieces(spec: PanSpec, rim_segments: int) -> list[Piece]:
-    """Bottom disc, rim boxes leaning out, handle."""
+    """Bottom disc, handle, rim boxes leaning out. The handle comes before the rim: PyBullet's
+    closest-point query, which tells whether a hand's pads touch a part, sees only the first 16
+    pieces of a compound, and the handle is what a hand holds."""
     pieces = [cylinder(spec.radius_m + 0.006, spec.bottom_thickness_m, (0, 0, spec.bottom_thickness_m / 2),
                        spec.rgba)]
+    if spec.handle_length_m > 0:
+        pieces.append(box((0.012, spec.handle_length_m / 2, 0.006),
+                          (0, spec.radius_m + spec.handle_length_m / 2, spec.rim_height_m * 0.8), rgba=spec.rgba))
     segment_half = spec.radius_m * math.pi / rim_segments * 1.12
     middle = spec.radius_m + 0.004 + math.sin(spec.rim_lean_rad) * spec.rim_height_m / 2
     height = spec.bottom_thickness_m + math.cos(spec.rim_lean_rad) * spec.rim_height_m / 2
@@ -141,9 +146,6 @@ def _pan_pieces(spec: PanSpec, rim_segments: int) -> list[Piece]:
         pieces.append(box((0.002, segment_half, spec.rim_height_m / 2),
                           (middle * math.cos(angle), middle * math.sin(angle), height),
                           pybullet.getQuaternionFromEuler([0, -spec.rim_lean_rad, angle]), spec.rgba))
-    if spec.handle_length_m > 0:
-        pieces.append(box((0.012, spec.handle_length_m / 2, 0.006),
-                          (0, spec.radius_m + spec.handle_length_m / 2, spec.rim_height_m * 0.8), rgba=spec.rgba))
     return pieces
 
 
@@ -228,7 +230,7 @@ def add_spatula(client: int, spec: SpatulaSpec, position: tuple[float, float, fl
         linkCollisionShapeIndices=[neck, handle], linkVisualShapeIndices=[neck_visual, handle_visual],
         linkPositions=[neck_position, handle_position],
         linkOrientations=[pybullet.getQuaternionFromEuler([0, -0.5, 0]),
-                          pybullet.getQuaternionFromEuler([0, -rise, 0])],
+                          pybullet.getQuaternionFromEuler([0, rise, 0])],  # +x down: rising to the back
         linkInertialFramePositions=[(0, 0, 0)] * 2, linkInertialFrameOrientations=[(0, 0, 0, 1)] * 2,
         linkParentIndices=[0, 0], linkJointTypes=[pybullet.JOINT_FIXED] * 2,
         linkJointAxis=[(0, 0, 1)] * 2, physicsClientId=client)

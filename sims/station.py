@@ -204,6 +204,8 @@ class Station:
         for _ in range(self.spec.physics.substeps):
             pybullet.stepSimulation(physicsClientId=self.client_id)
         self._steps += self.spec.physics.substeps
+        for arm in self.arms.values():
+            arm.after_control_period()
 
     def settle(self, duration_s: float = 0.25) -> None:
         """Let a freshly built scene come to rest (things dropped into place, grasps taken up)."""

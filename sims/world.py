@@ -283,9 +283,9 @@ def _station_spec(scene: SceneSpec, draws: Mapping[str, Any]) -> StationSpec:
 
 def _put_in_hand(station: Station, hand: str, object_name: str, transform_object_to_world: np.ndarray,
                  transform_object_to_tool: np.ndarray) -> np.ndarray:
-    """Set-up only: pose the arm by IK so the object sits at the given pose in its hand, place
-    the object there, close the grasp, and stop the hand colliding with what it holds. Returns
-    the tool's pose the arm reached (4x4, tool to world)."""
+    """Set-up only: pose the arm by IK so the object sits at the given pose in its hand, fingers
+    1 cm apart, place the object there and grasp it — the scene is wrong if the pads do not
+    touch it there. Returns the tool's pose the arm reached (4x4, tool to world)."""
     arm = station.arms[hand]
     tool_to_world = transform_object_to_world @ np.linalg.inv(transform_object_to_tool)
     solution = solve_ik(arm.kinematics, pin.SE3(tool_to_world), arm.joint_positions_rad())
@@ -295,9 +295,11 @@ def _put_in_hand(station: Station, hand: str, object_name: str, transform_object
     object_to_world = reached @ transform_object_to_tool
     pybullet.resetBasePositionAndOrientation(body, object_to_world[:3, 3], quaternion_xyzw(object_to_world[:3, :3]),
                                              physicsClientId=station.client_id)
-    for link in range(-1, pybullet.getNumJoints(arm.body_id, physicsClientId=station.client_id)):
-        for object_link in range(-1, pybullet.getNumJoints(body, physicsClientId=station.client_id)):
-            pybullet.setCollisionFilterPair(arm.body_id, body, link, object_link, 0,
-                                            physicsClientId=station.client_id)
-    arm.grasp(object_name)
+    if not arm.grasp(object_name):
+        raise SceneBuildError(f"the {hand} hand's finger pads do not both touch the {object_name} where the scene "
+                              f"has it held (its grip: held.anchor, held.position_m); move the grip onto the part")
     return reached
+
+
+class SceneBuildError(Exception):
+    """A scene file that parses but cannot be built as written (a grip off its object)."""

@@ -157,21 +157,42 @@ class Hold:
 
 
 class Grasp:
-    """Closes the grasp on the named object, at once; ``max_force_n`` as in Arm.grasp."""
+    """Closes the fingers for ``close_s`` [s], then holds the named object if both pads touch it
+    (Arm.grasp; ``max_force_n`` as there). FAILED, the fingers opened again, when they closed on
+    nothing: the object is not where the robot thought."""
 
-    def __init__(self, name: str, arm: Arm, object_name: str, max_force_n: float | None = None) -> None:
+    def __init__(self, name: str, arm: Arm, object_name: str, max_force_n: float | None = None,
+                 control_period_s: float = 1.0 / 120.0, close_s: float = 0.3) -> None:
         self.name, self.arm, self.object_name = name, arm, object_name
         self.max_force_n = max_force_n
+        self._steps = max(1, round(close_s / control_period_s))
+        self._done = 0
+        self._ended: SkillFeedback | None = None
 
     def start(self) -> None:
-        pass
+        self._done, self._ended = 0, None
+        self.arm.close_fingers()
 
     def step(self) -> SkillFeedback:
-        self.arm.grasp(self.object_name, self.max_force_n)
-        return _feedback(SkillStatus.SUCCEEDED, 1.0, f"{self.name}: holding {self.object_name}", self.arm)
+        if self._ended is not None:
+            return self._ended
+        self._done += 1
+        if self._done < self._steps:
+            return _feedback(SkillStatus.RUNNING, self._done / self._steps, f"{self.name}: closing the fingers",
+                             self.arm)
+        if self.arm.grasp(self.object_name, self.max_force_n):
+            self._ended = _feedback(SkillStatus.SUCCEEDED, 1.0, f"{self.name}: holding {self.object_name}", self.arm)
+        else:
+            self.arm.open_fingers()
+            self._ended = _feedback(SkillStatus.FAILED, 1.0,
+                                    f"{self.name}: the fingers closed on nothing ({self.object_name} is not "
+                                    f"between them)", self.arm)
+        return self._ended
 
     def cancel(self) -> None:
-        pass
+        if self._ended is None:
+            self.arm.open_fingers()
+            self._ended = _feedback(SkillStatus.FAILED, 1.0, f"{self.name}: cancelled", self.arm)
 
 
 class Release:

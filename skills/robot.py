@@ -37,12 +37,22 @@ class Arm(Protocol):
     def command_joint_positions(self, q_rad: np.ndarray) -> None:
         """Position targets the joint controllers track from now on."""
 
-    def grasp(self, object_name: str, max_force_n: float | None = None) -> None:
-        """Hold the named object where it is now relative to the tool. The grip gives way to a
-        pull beyond ``max_force_n`` [N] (None: the arm's usual grip)."""
+    def close_fingers(self) -> None:
+        """Start closing the fingers (they stop where something stops them)."""
+
+    def open_fingers(self) -> None:
+        """Start opening the fingers."""
+
+    def finger_opening_m(self) -> float:
+        """Measured distance between the fingers [m]."""
+
+    def grasp(self, object_name: str, max_force_n: float | None = None) -> bool:
+        """Hold the named object where it is now relative to the tool, if both finger pads touch
+        it; False (holding nothing) when they do not. The grip gives way to a pull beyond
+        ``max_force_n`` [N] (None: the arm's usual grip)."""
 
     def release(self) -> None:
-        """Let go of whatever the gripper holds; nothing happens if it holds nothing."""
+        """Let go of whatever the gripper holds and open the fingers; nothing happens if it holds nothing."""
 
     def held_object(self) -> str | None:
         """Name of the held object, or None."""

@@ -45,7 +45,7 @@ def take_hold(world, hand: str, object_name: str, reach_above_m: float = 0.06) -
     knowledge.taken_from[object_name] = knowledge.left_at[object_name].copy()
     period = world.control_period_s
     return [CartesianPath(f"reach_{object_name}", arm, lambda _: [Waypoint(above, 0.8), Waypoint(grip, 0.5)], period),
-            Grasp(f"grip_{object_name}", arm, object_name, max_force_n=knowledge.grip_force_n.get(hand))]
+            Grasp(f"grip_{object_name}", arm, object_name, knowledge.grip_force_n.get(hand), period)]
 
 
 def let_go(world, hand: str, object_name: str, retreat_m: float = 0.08) -> list:

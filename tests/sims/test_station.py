@@ -30,12 +30,21 @@ def test_pinocchio_tool_pose_matches_pybullet_for_random_postures(station):
         assert np.linalg.norm(pin.log3(expected.rotation.T @ rotation)) < 1e-6
 
 
+def test_a_grasp_of_an_object_3_cm_below_the_fingers_holds_nothing(station):
+    arm = station.arms["right"]
+    tool = arm.kinematics.transform_tool_to_world(arm.joint_positions_rad())
+    box = add_box(station.client_id, (0.02, 0.02, 0.02), 0.1, tuple(tool.translation - [0, 0, 0.05]))
+    station.add_object("box", box)
+    assert not arm.grasp("box") and arm.held_object() is None
+
+
 def test_grasped_object_follows_the_hand(station):
     arm = station.arms["right"]
     tool = arm.kinematics.transform_tool_to_world(arm.joint_positions_rad())
-    box = add_box(station.client_id, (0.02, 0.02, 0.02), 0.1, tuple(tool.translation - [0, 0, 0.03]))
+    # Between the fingers (4 cm apart), a hair wider than their gap: both pads touch it.
+    box = add_box(station.client_id, (0.0205, 0.0205, 0.0205), 0.1, tuple(tool.translation))
     station.add_object("box", box)
-    arm.grasp("box")
+    assert arm.grasp("box")
     q_target = arm.joint_positions_rad() + np.array([0.3, 0, 0, 0, 0, 0, 0])
     arm.command_joint_positions(q_target)
     before = station.pose("box")[0] - tool.translation
