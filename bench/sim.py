@@ -15,20 +15,27 @@ import time
 
 import numpy as np
 
-from executive.loader import read_scene
+from executive.loader import load_task
 from executive.worlds import build_world
 from skills.skill import SkillStatus
-from trees import shipped_scenes
+from trees import shipped_tasks
 
-FIRST_SKILLS = {"egg_spatula": ("scoop", 0.0), "file_folder": ("insert", -6.0), "sleeve_card": ("insert", -6.0),
-                "lid_on_pan": ("place_lid", (0.0, 0.0)), "lid_off_pan": ("take_lid_off", (0.0, 0.0))}
+
+def first_skills() -> dict:
+    """Each shipped scene's first skill and Θ0, as the first shipped task on it starts."""
+    found = {}
+    for path in shipped_tasks().values():
+        task = load_task(path)
+        step = task.steps[0]
+        found.setdefault(task.scene, (task.scene_spec, step.skill, step.params["theta0"]))
+    return found
 
 
 def real_time_factor(name: str, seed: int, seconds: float) -> tuple[float, float]:
-    world, evaluation, _ = build_world(read_scene(name), seed)
+    scene, skill_name, theta = first_skills()[name]
+    world, evaluation, _ = build_world(scene, seed)
     station = world.station
     try:
-        skill_name, theta = FIRST_SKILLS[name]
         skill = world.skill(skill_name, theta)
         skill.start()
         running = True
@@ -56,7 +63,7 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args()
     results = {}
-    for name in sorted(shipped_scenes()):
+    for name in sorted(first_skills()):
         factor, render_s = real_time_factor(name, args.seed, args.seconds)
         results[name] = {"real_time_factor": round(factor, 2), "render_320x240_ms": round(render_s * 1e3, 1)}
         print(f"{name}: {results[name]}")

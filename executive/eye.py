@@ -81,7 +81,6 @@ class Eye:
         self.frames_taken = 0
         self.pinhole = world.camera
         self._hidden: dict[str, np.ndarray] = {}
-        self._estimates: dict[tuple[str, str], HierarchyResult] = {}  # this frame's, by pair
 
     def view(self, region: str) -> ObjectView:
         if self.tracking is not None:
@@ -97,22 +96,19 @@ class Eye:
         """A frame; tracked regions follow into it, and what each pair hides of the other
         (from the hierarchy at this frame) is kept for the next frame's non-shielded scoring."""
         frame = self.frame()
-        self._estimates = {}
         if self.tracking is not None:
             self.tracking.step(frame, self._hidden)
             self._hidden = self._occlusions(frame)
         return frame
 
     def _occlusions(self, image: np.ndarray) -> dict[str, np.ndarray]:
-        """What each region's pair partners cover of it, from this frame's hierarchy; the
-        estimates are kept for a check of the same pair on the same frame."""
+        """What each region's pair partners cover of it, from this frame's hierarchy."""
         hidden: dict[str, np.ndarray] = {}
         for region_a, region_b in self.pairs:
             view_a, view_b = self.view(region_a), self.view(region_b)
             if not view_a.mask.any() or not view_b.mask.any():
                 continue
             result = estimate_hierarchy(image, view_a, view_b, self.params)
-            self._estimates[(region_a, region_b)] = result
             for region, mask in zip((region_a, region_b), result.hidden_masks(image.shape[:2])):
                 hidden[region] = hidden[region] | mask if region in hidden else mask
         return hidden
@@ -127,8 +123,8 @@ class Eye:
             return Observation(None, None, np.zeros(len(delta.components)), None,
                                self._save(frame, None, None, None, f"{label}: cannot tell, {unseen}"),
                                cannot_tell=unseen)
-        result = self._estimates.get((region_a, region_b)) or estimate_hierarchy(frame, view_a, view_b,
-                                                                                 self.params)
+        # The robot's own links vote for neither region: a white hand is not a white envelope.
+        result = estimate_hierarchy(frame, view_a, view_b, self.params, occluder_mask=self.world.robot_mask())
         if not result.conclusive:
             reason = (f"the votes do not decide ({result.votes_a_px} px for {region_a}, {result.votes_b_px} px "
                       f"for {region_b} of {result.usable_px} usable)")

@@ -192,15 +192,21 @@ _IGNORED_LABELS = (PixelLabel.BOUNDARY, PixelLabel.ALIKE, PixelLabel.NEITHER, Pi
 
 
 def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView,
-                       params: HierarchyParams = HierarchyParams()) -> HierarchyResult:
+                       params: HierarchyParams = HierarchyParams(),
+                       occluder_mask: np.ndarray | None = None) -> HierarchyResult:
     """Estimate whether A is independent of, over, under, or mutual with B in ``image``.
 
     image: HxWx3 uint8 RGB camera frame; view_a, view_b: the two objects' amodal regions and
-    expected colours in the same frame. Raises ValueError naming the argument when a shape or
-    dtype is wrong. Work is confined to the bounding box of R_A ∩ R_B (plus the margin), apart
-    from a subsampled pass over each object's own pixels to estimate its light gain.
+    expected colours in the same frame; occluder_mask: HxW bool, pixels known to show a third
+    body (the robot's own links, drawn from its model at its measured joints): they match
+    neither template, however alike their colours. Raises ValueError naming the argument when a
+    shape or dtype is wrong. Work is confined to the bounding box of R_A ∩ R_B (plus the
+    margin), apart from a subsampled pass over each object's own pixels to estimate its light gain.
     """
     _check_inputs(image, view_a, view_b)
+    if occluder_mask is not None and (occluder_mask.shape != image.shape[:2] or occluder_mask.dtype != bool):
+        raise ValueError(f"occluder_mask must be a bool array of shape {image.shape[:2]}, got "
+                         f"{occluder_mask.dtype} {occluder_mask.shape}")
     overlap = view_a.mask & view_b.mask
     rows = np.flatnonzero(overlap.any(axis=1))
     if rows.size == 0:
@@ -224,8 +230,10 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
     distance_a = _distance_to_range(pixels, low_a, high_a)
     distance_b = _distance_to_range(pixels, low_b, high_b)
     contrast = _range_gap(low_a, high_a, low_b, high_b)
+    occluder = None if occluder_mask is None else \
+        cv2.compare(occluder_mask[crop].view(np.uint8), 0, cv2.CMP_GT)  # type: ignore[call-overload]
     masks, raw_a_px, raw_b_px = _classify(overlap_crop, usable, distance_a, distance_b, contrast,
-                                          params)
+                                          params, occluder)
 
     labels = np.zeros(usable.shape, np.uint8)
     for label, mask in masks.items():
@@ -244,9 +252,10 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
 
 
 def _classify(overlap: np.ndarray, usable: np.ndarray, distance_a: np.ndarray,
-              distance_b: np.ndarray, contrast: np.ndarray,
-              params: HierarchyParams) -> tuple[dict[PixelLabel, np.ndarray], int, int]:
-    """Split the overlap into disjoint uint8 (0/255) masks, one per PixelLabel but OUTSIDE.
+              distance_b: np.ndarray, contrast: np.ndarray, params: HierarchyParams,
+              occluder: np.ndarray | None = None) -> tuple[dict[PixelLabel, np.ndarray], int, int]:
+    """Split the overlap into disjoint uint8 (0/255) masks, one per PixelLabel but OUTSIDE;
+    ``occluder`` (0/255) pixels match neither template.
 
     Also returns the votes for A and for B before the coherence opening [px].
 
@@ -256,6 +265,8 @@ def _classify(overlap: np.ndarray, usable: np.ndarray, distance_a: np.ndarray,
     contrasted = cv2.compare(contrast, params.min_template_contrast, cv2.CMP_GE)  # type: ignore[call-overload]
     nearest = cv2.min(distance_a, distance_b)
     matched = cv2.compare(nearest, params.match_tolerance, cv2.CMP_LE)  # type: ignore[call-overload]
+    if occluder is not None:
+        matched = cv2.bitwise_and(matched, cv2.bitwise_not(occluder))
     candidate = cv2.bitwise_and(cv2.bitwise_and(usable, contrasted), matched)
     margin = int(params.vote_margin)
     raw_a = cv2.bitwise_and(candidate, cv2.compare(distance_b, cv2.add(distance_a, margin),

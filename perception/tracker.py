@@ -20,10 +20,13 @@ plane induces between T0 and T, seen through the pinhole camera.
         place (slid under another, its trailing edge under the hand) drifts towards "stopped".
     likelihood (Eq. 6): E = Ec^Cc · Ee
         Ee (Eq. 3–4) = 1 / (1 + exp(−Ge · (−D_ch + Ce))),  D_ch = mean distance [px] from the
-                        particle's boundary pixels to the image's edges (one distance transform)
+                        particle's boundary pixels to the image's edges — Canny's in each colour
+                        channel, together (one distance transform)
         Ec (Eq. 5)   = 1 − |R_c Δ R_e| / |R_e|, on samples of a band along the boundary: R_e the
                         band inside the particle's region, R_c where the image has the target's
-                        colour (inside and out)
+                        colour (inside and out) — within ``colour_tolerance``, or, for a target
+                        whose surroundings in the first frame are nearer its colour than that (a
+                        white plate on a beige table), within half the distance between them
     non-shielded:       samples of the template that were hidden at the previous frame are not
                         scored: the caller's ``hidden`` mask (from the last hierarchy estimate)
                         grown by ``shield_margin_px`` — the estimate leaves the regions' own
@@ -44,6 +47,8 @@ import numpy as np
 
 from perception.hierarchy import ObjectView
 from perception.misalignment import PinholeCamera
+
+MIN_COLOUR_TOLERANCE = 20.0  # L1 grey levels: a render's shading across one flat face stays within it
 
 
 @dataclass(frozen=True)
@@ -170,6 +175,7 @@ class PlanarTracker:
         self._colours = initial.appearance[inner_px[:, 1], inner_px[:, 0]].astype(np.float32)
         # Outside the region the target's colour is judged against its median colour.
         self._typical_colour = np.median(initial.appearance[initial.mask].astype(np.float32), axis=0)
+        self._tolerance: float | None = None  # set from the first frame's surroundings
         rows, cols = np.nonzero(initial.mask)
         corners = np.array([[cols.min(), rows.min()], [cols.max(), rows.min()], [cols.max(), rows.max()],
                             [cols.min(), rows.max()]], float)
@@ -186,6 +192,8 @@ class PlanarTracker:
         if hand_motion_world is not None:
             self.particles = self._follow(np.asarray(hand_motion_world, float))
         self.particles = self._perturb(self.particles)
+        if self._tolerance is None:
+            self._tolerance = self._colour_tolerance(image)
         if hidden is not None and params.shield_margin_px:
             size = 2 * params.shield_margin_px + 1
             hidden = cv2.dilate(hidden.astype(np.uint8), np.ones((size, size), np.uint8)) > 0
@@ -203,6 +211,20 @@ class PlanarTracker:
         return self.estimate
 
     # --- internals -----------------------------------------------------------------------------
+    def _colour_tolerance(self, image: np.ndarray) -> float:
+        """L1 within which a pixel has the target's colour: the set tolerance, or half the distance
+        from the target's median colour to its surroundings' where those are nearer than it (at
+        least MIN_COLOUR_TOLERANCE)."""
+        height, width = image.shape[:2]
+        pixels = self._pixels(self.initial_pose[None], self._points["outer"])[0]
+        u = np.clip(np.rint(pixels[:, 0]).astype(int), 0, width - 1)
+        v = np.clip(np.rint(pixels[:, 1]).astype(int), 0, height - 1)
+        surroundings = np.median(image[v, u].astype(np.float32), axis=0)
+        gap = float(np.abs(surroundings - self._typical_colour).sum())
+        if gap >= self.params.colour_tolerance:
+            return self.params.colour_tolerance
+        return max(MIN_COLOUR_TOLERANCE, gap / 2.0)
+
     def _follow(self, hand_motion_world: np.ndarray) -> np.ndarray:
         """Each particle moved by its share s of the hand's motion; some shares drawn anew."""
         count = len(self.particles)
@@ -248,8 +270,10 @@ class PlanarTracker:
         """Each pose's E (Eq. 6), and whether enough of its boundary was in sight to judge it."""
         params = self.params
         height, width = image.shape[:2]
-        grey = cv2.cvtColor(image, cv2.COLOR_RGB2GRAY)
-        edges = cv2.Canny(grey, params.canny_low, params.canny_high)
+        # Edges in any colour channel: a white plate on a beige table of the same brightness has none in grey.
+        edges = np.zeros((height, width), np.uint8)
+        for channel in cv2.split(image):
+            cv2.bitwise_or(edges, cv2.Canny(channel, params.canny_low, params.canny_high), dst=edges)
         # Capped: with no edge at all the transform is ~FLT_MAX, and 100 px is as bad as any.
         distance = np.minimum(cv2.distanceTransform(255 - edges, cv2.DIST_L2, 3), 100.0)
 
@@ -275,9 +299,10 @@ class PlanarTracker:
         edge_term = 1.0 / (1.0 + np.exp(exponent))
 
         u, v, inner_ok = lookup("inner")
-        inner_match = np.abs(image[v, u].astype(np.float32) - self._colours[None]).sum(-1) <= params.colour_tolerance
+        tolerance = params.colour_tolerance if self._tolerance is None else self._tolerance
+        inner_match = np.abs(image[v, u].astype(np.float32) - self._colours[None]).sum(-1) <= tolerance
         u, v, outer_ok = lookup("outer")
-        outer_match = np.abs(image[v, u].astype(np.float32) - self._typical_colour).sum(-1) <= params.colour_tolerance
+        outer_match = np.abs(image[v, u].astype(np.float32) - self._typical_colour).sum(-1) <= tolerance
         region = np.maximum(inner_ok.sum(axis=1), 1)
         differing = (inner_ok & ~inner_match).sum(axis=1) + (outer_ok & outer_match).sum(axis=1)
         colour_term = np.clip(1.0 - differing / region, 0.0, 1.0)

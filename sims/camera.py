@@ -96,6 +96,26 @@ def render_alone(client_id: int, camera: CameraSpec, body_id: int, light: Light 
     too, so a link's region includes what its own body covers of it; None: the whole body.
     What is hidden gets a transparent colour, restored after, so physics is untouched.
     """
+    frame = _render_only(client_id, camera, light, lambda body, link: body == body_id and
+                         (links is None or link in links))
+    assert frame.body_id is not None and frame.link_index is not None  # render() segments
+    mask = frame.body_id == body_id
+    if links is not None:
+        mask &= np.isin(frame.link_index, links)
+    return ObjectView(mask=mask, appearance=frame.rgb)
+
+
+def bodies_mask(client_id: int, camera: CameraSpec, body_ids: tuple[int, ...], light: Light = Light()) -> np.ndarray:
+    """Where the given bodies are in the image (HxW bool), every other body hidden: the robot's
+    own links drawn alone, a self-filter."""
+    frame = _render_only(client_id, camera, light, lambda body, _: body in body_ids)
+    assert frame.body_id is not None
+    return np.isin(frame.body_id, body_ids)
+
+
+def _render_only(client_id: int, camera: CameraSpec, light: Light, shown) -> Frame:
+    """A render in which only the links ``shown(body, link)`` are drawn; the others get a
+    transparent colour, restored after."""
     hidden: list[tuple[int, int, tuple]] = []
     colours: dict[tuple[int, int], tuple] = {}
     for index in range(pybullet.getNumBodies(physicsClientId=client_id)):
@@ -105,18 +125,13 @@ def render_alone(client_id: int, camera: CameraSpec, body_id: int, light: Light 
             if colours.setdefault((each_id, shape[1]), shape[7]) != shape[7]:
                 raise ValueError(f"body {each_id} link {shape[1]} has visual shapes of several colours; "
                                  f"give each colour a link of its own (sims.parts.add_compound does)")
-            if each_id == body_id and (links is None or shape[1] in links):
+            if shown(each_id, shape[1]):
                 continue
             hidden.append((each_id, shape[1], shape[7]))
             pybullet.changeVisualShape(each_id, shape[1], rgbaColor=(*shape[7][:3], 0.0),
                                        physicsClientId=client_id)
     try:
-        frame = render(client_id, camera, light)
+        return render(client_id, camera, light)
     finally:
         for each_id, link, rgba in hidden:
             pybullet.changeVisualShape(each_id, link, rgbaColor=rgba, physicsClientId=client_id)
-    assert frame.body_id is not None and frame.link_index is not None  # render() segments
-    mask = frame.body_id == body_id
-    if links is not None:
-        mask &= np.isin(frame.link_index, links)
-    return ObjectView(mask=mask, appearance=frame.rgb)

@@ -60,6 +60,21 @@ class EggSpec:
 
 
 @dataclass(frozen=True)
+class BevelledDiscSpec:
+    """A cookie, a pancake: a disc bevelled underneath and tapered on top like the egg, of one
+    colour. Its pose is its bottom's centre."""
+
+    radius_m: float = 0.035
+    thickness_m: float = 0.008
+    bevel_m: float = 0.004
+    bevel_height_m: float = 0.002
+    taper_m: float = 0.004
+    mass_kg: float = 0.02
+    friction: float = 0.5
+    rgba: tuple[float, float, float, float] = (0.72, 0.5, 0.25, 1.0)
+
+
+@dataclass(frozen=True)
 class SpatulaSpec:
     """A turner: a wedge blade (thin front edge along +x), a neck rising at the back, and a
     handle up to the grasp point. Dimensions [m]."""
@@ -228,6 +243,8 @@ PART_TYPES: dict[str, PartType] = {
     "spatula": PartType(SpatulaSpec, "a turner; frame at the blade's bottom centre, front edge +x",
                         {"handle": spatula_handle}),
     "egg": PartType(EggSpec, "a fried egg; its pose is its bottom's centre"),
+    "bevelled_disc": PartType(BevelledDiscSpec, "a cookie or pancake, bevelled underneath; its pose is its "
+                              "bottom's centre"),
     "dish": PartType(DishSpec, "a flat plate fixed on the table; its pose is its underside's centre"),
     "urdf": PartType(UrdfSpec, "a URDF file", files=("file",)),
     "mesh": PartType(MeshSpec, "an OBJ mesh file", files=("file",)),

@@ -17,6 +17,7 @@ import pybullet
 
 from sims.part_specs import (
     BendingSheetSpec,
+    BevelledDiscSpec,
     BoxSpec,
     CylinderSpec,
     DishSpec,
@@ -169,14 +170,7 @@ def add_lid(client: int, spec: LidSpec, position: tuple[float, float, float],
 def add_egg(client: int, spec: EggSpec, position: tuple[float, float, float],
             orientation_xyzw=(0.0, 0.0, 0.0, 1.0)) -> int:
     """Egg with its bottom at ``position``."""
-    rings = [(spec.radius_m - spec.bevel_m, 0.0), (spec.radius_m, spec.bevel_height_m),
-             (spec.radius_m - spec.taper_m, spec.thickness_m)]
-    vertices = [[x, y, z - spec.thickness_m / 2] for x, y, z in ring_vertices(rings)]
-    collision = pybullet.createCollisionShape(pybullet.GEOM_MESH, vertices=vertices,
-                                              physicsClientId=client)
-    white = pybullet.createVisualShape(pybullet.GEOM_MESH, vertices=vertices,
-                                       indices=_hull_indices(len(rings), 24),
-                                       rgbaColor=(0.97, 0.96, 0.92, 1.0), physicsClientId=client)
+    collision, white = _bevelled_disc(client, spec, (0.97, 0.96, 0.92, 1.0))
     yolk = pybullet.createVisualShape(pybullet.GEOM_CYLINDER, radius=spec.radius_m * 0.38,
                                       length=0.004, rgbaColor=(1.0, 0.72, 0.05, 1.0),
                                       visualFramePosition=(spec.radius_m * 0.1, 0, spec.thickness_m / 2),
@@ -184,6 +178,27 @@ def add_egg(client: int, spec: EggSpec, position: tuple[float, float, float],
     body = pybullet.createMultiBody(
         spec.mass_kg, collision, white, (position[0], position[1], position[2] + spec.thickness_m / 2),
         orientation_xyzw, **_drawing_links([yolk]), physicsClientId=client)
+    return _finish(client, body, spec.friction)
+
+
+def _bevelled_disc(client: int, spec: EggSpec | BevelledDiscSpec, rgba) -> tuple[int, int]:
+    """Collision and visual shapes of a disc bevelled underneath and tapered on top, centred."""
+    rings = [(spec.radius_m - spec.bevel_m, 0.0), (spec.radius_m, spec.bevel_height_m),
+             (spec.radius_m - spec.taper_m, spec.thickness_m)]
+    vertices = [[x, y, z - spec.thickness_m / 2] for x, y, z in ring_vertices(rings)]
+    collision = pybullet.createCollisionShape(pybullet.GEOM_MESH, vertices=vertices, physicsClientId=client)
+    visual = pybullet.createVisualShape(pybullet.GEOM_MESH, vertices=vertices, indices=_hull_indices(len(rings), 24),
+                                        rgbaColor=rgba, physicsClientId=client)
+    return collision, visual
+
+
+def add_bevelled_disc(client: int, spec: BevelledDiscSpec, position: tuple[float, float, float],
+                      orientation_xyzw=(0.0, 0.0, 0.0, 1.0)) -> int:
+    """A cookie with its bottom at ``position``."""
+    collision, visual = _bevelled_disc(client, spec, spec.rgba)
+    body = pybullet.createMultiBody(spec.mass_kg, collision, visual,
+                                    (position[0], position[1], position[2] + spec.thickness_m / 2),
+                                    orientation_xyzw, physicsClientId=client)
     return _finish(client, body, spec.friction)
 
 
@@ -380,7 +395,8 @@ Builder = Callable[..., int]  # (client, spec, position, orientation_xyzw) -> bo
 BUILDERS: dict[str, Builder] = {
     "box": _add_box_spec, "sheet": _add_box_spec, "cylinder": add_cylinder, "disc": add_cylinder,
     "tray": add_tray, "pan": add_pan, "lid": add_lid, "folder": add_folder, "bending_sheet": add_bending_sheet,
-    "spatula": add_spatula, "egg": add_egg, "dish": add_dish, "urdf": add_urdf, "mesh": add_mesh,
+    "spatula": add_spatula, "egg": add_egg, "bevelled_disc": add_bevelled_disc, "dish": add_dish,
+    "urdf": add_urdf, "mesh": add_mesh,
 }
 
 

@@ -19,7 +19,7 @@ import pybullet
 import pybullet_data
 
 from perception.hierarchy import ObjectView, Relation
-from sims.camera import CameraSpec, Frame, render, render_alone
+from sims.camera import CameraSpec, Frame, bodies_mask, render, render_alone
 from sims.ground_truth import true_relation
 from sims.panda import GraspSpec, PandaArm
 
@@ -229,6 +229,11 @@ class Station:
         """``template`` for the oracle ablation (perception: oracle), readable while sealed: a run
         that asks for it is labelled as reading ground truth."""
         return render_alone(self.client_id, self.spec.camera, self.body(name), links=links)
+
+    def robot_mask(self) -> np.ndarray:
+        """Where the arms are in the image (HxW bool): their models drawn alone at their joint
+        angles — the robot's knowledge of itself, readable while sealed."""
+        return bodies_mask(self.client_id, self.spec.camera, tuple(arm.body_id for arm in self.arms.values()))
 
     # --- ground truth (evaluation and logs only) ----------------------------------------------
     def in_contact(self, name_a: str, name_b: str) -> bool:

@@ -184,6 +184,9 @@ class PyBulletWorld:
                                                       self.station.transform_object_to_world(obj))
         return self._start_regions[region]
 
+    def robot_mask(self) -> np.ndarray:
+        return self.station.robot_mask()
+
     def oracle_view(self, region: str) -> ObjectView:
         obj, links = self.regions[region]
         return self.station.oracle_template(obj, links)

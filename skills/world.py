@@ -94,6 +94,10 @@ class World(Protocol):
     def start_region(self, region: str) -> StartRegion:
         """The region as given at t = 0."""
 
+    def robot_mask(self) -> np.ndarray:
+        """Where the robot's own links are in the current frame (HxW bool): its model drawn at its
+        measured joint angles, a self-filter (what a real robot renders from its URDF)."""
+
     def oracle_view(self, region: str) -> ObjectView:
         """The region as it is now, rendered alone: the labelled oracle ablation (ground truth by
         declaration, for ``perception: oracle`` only)."""

@@ -25,6 +25,8 @@ from skills.primitives import slide
 STANDOFF = ThetaSpec((2,), "the aim's standoff from the place along x and y (aimed at place − Θ)", "m", -0.1, 0.1)
 _HAND = SkillParam("hand", "hand", "the hand that holds the object")
 _OBJECT = SkillParam("object", "object", "what the hand moves")
+_RETREAT = SkillParam("retreat_m", "vector", "how the hand withdraws after letting go (x, y, z) [m, world]",
+                      (0.0, 0.0, 0.08))
 
 
 def _waypoint(world, object_name: str, position_world: np.ndarray, duration_s: float) -> Waypoint:
@@ -48,11 +50,13 @@ def take_hold(world, hand: str, object_name: str, reach_above_m: float = 0.06) -
             Grasp(f"grip_{object_name}", arm, object_name, knowledge.grip_force_n.get(hand), period)]
 
 
-def let_go(world, hand: str, object_name: str, retreat_m: float = 0.08) -> list:
-    """Open the hand, remember where the object was left, and withdraw the hand upwards."""
+def let_go(world, hand: str, object_name: str, retreat_m=(0.0, 0.0, 0.08)) -> list:
+    """Open the hand and withdraw it by ``retreat_m`` (x, y, z) [m, world]: up, and aside where
+    the hand would hide a small object from the camera."""
     arm = world.arms[hand]
+    retreat = np.asarray(retreat_m, float)
     return [Release(f"release_{object_name}", arm),
-            slide("retreat", arm, np.array([0.0, 0.0, retreat_m]), 0.5, world.control_period_s)]
+            slide("retreat", arm, retreat, max(0.5, 4.0 * float(np.linalg.norm(retreat))), world.control_period_s)]
 
 
 def _held_position(world, object_name: str, tool_now: pin.SE3) -> np.ndarray:
@@ -78,7 +82,7 @@ def make_place_on(world, params: Mapping[str, Any], theta: np.ndarray | None):
                 _waypoint(world, name, rest, 0.8)]
     return SkillSequence(params["name"], take_hold(world, hand, name) + [
         CartesianPath(f"lower_{name}", arm, plan, period), Hold(f"settle_{name}", arm, 0.3, period)]
-        + let_go(world, hand, name))
+        + let_go(world, hand, name, params["retreat_m"]))
 
 
 def make_take_off(world, params: Mapping[str, Any], theta: np.ndarray | None):
@@ -96,7 +100,7 @@ def make_take_off(world, params: Mapping[str, Any], theta: np.ndarray | None):
                 _waypoint(world, name, aside + [0, 0, params["carry_height_m"]], 1.0),
                 _waypoint(world, name, aside + [0, 0, params["rest_height_m"]], 0.6)]
     return SkillSequence(params["name"], take_hold(world, hand, name) + [
-        CartesianPath(f"lift_{name}_aside", arm, plan, period)] + let_go(world, hand, name))
+        CartesianPath(f"lift_{name}_aside", arm, plan, period)] + let_go(world, hand, name, params["retreat_m"]))
 
 
 def make_grip_harder(world, params: Mapping[str, Any], theta: np.ndarray | None):
@@ -114,7 +118,8 @@ SKILLS = (
                  (_HAND, _OBJECT, SkillParam("onto", "place", "where it goes"),
                   SkillParam("rest_height_m", "number", "its frame's height above the place when it rests [m]"),
                   SkillParam("clearance_m", "number", "how high it is carried over things [m]", 0.06),
-                  SkillParam("approach_m", "number", "how far above its rest it comes down from [m]", 0.05)),
+                  SkillParam("approach_m", "number", "how far above its rest it comes down from [m]", 0.05),
+                  _RETREAT),
                  make_place_on),
     LibrarySkill("take_off", "lift the object off what it rests on and set it down at an aside place", "object",
                  ThetaSpec((2,), "standoff from the aside place along x and y", "m", -0.1, 0.1),
@@ -122,7 +127,8 @@ SKILLS = (
                   SkillParam("lift_m", "number", "how high it is lifted first [m]", 0.08),
                   SkillParam("lift_s", "number", "how fast: the lift's duration [s]", 0.35),
                   SkillParam("carry_height_m", "number", "its height while carried [m]", 0.09),
-                  SkillParam("rest_height_m", "number", "its frame's height above the place at rest [m]", 0.012)),
+                  SkillParam("rest_height_m", "number", "its frame's height above the place at rest [m]", 0.012),
+                  _RETREAT),
                  make_take_off),
     LibrarySkill("grip_harder", "open the hand: its next grip, where the object was taken, squeezes harder",
                  "object", None,

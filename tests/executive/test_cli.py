@@ -101,7 +101,7 @@ def test_a_shipped_task_runs_by_name_from_any_folder(tmp_path):
     assert result.returncode == 0 and "ok (lid_on_pan" in result.stdout
     result = executive("validate", "lid_on_pn", cwd=tmp_path)
     assert result.returncode == 2
-    assert "no such file, nor a shipped task (did you mean 'lid_on_pan'?); valid: file_into_folder" in result.stderr
+    assert "no such file, nor a shipped task (did you mean 'lid_on_pan'?); valid: card_into_envelope" in result.stderr
 
 
 def test_gui_without_a_display_exits_2_before_anything_runs(tmp_path):

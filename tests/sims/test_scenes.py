@@ -10,7 +10,9 @@ from skills.skill import SkillStatus
 from trees import shipped_scenes
 
 FIRST_SKILLS = {"egg_spatula": ("scoop", 0.0), "file_folder": ("insert", -6.0), "sleeve_card": ("insert", -6.0),
-                "lid_on_pan": ("place_lid", (0.0, 0.0)), "lid_off_pan": ("take_lid_off", (0.0, 0.0))}
+                "lid_on_pan": ("place_lid", (0.0, 0.0)), "lid_off_pan": ("take_lid_off", (0.0, 0.0)),
+                "notebook_tray": ("put_on_tray", (0.0, 0.0)), "card_envelope": ("slide_in", -6.0),
+                "cookie_plate": ("scoop", 0.0)}
 
 
 def test_every_shipped_scene_has_a_first_skill_here():
