@@ -48,7 +48,7 @@ CAMERA_KEYS = Keys((), ("width_px", "height_px", "fov_vertical_deg", "eye_m", "t
 ARM_KEYS = Keys((), ("mount_m", "yaw_deg", "grip_force_n"))
 OBJECT_KEYS = ("part", "pose", "held", "surface", "texture")  # and the part's own fields
 POSE_KEYS = Keys((), ("position_m", "offset_m", "rpy_deg", "pivot_m", "relative_to"))
-GRIP_KEYS = Keys(("hand",), ("anchor", "position_m", "rpy_deg", "offset_m"))
+GRIP_KEYS = Keys(("hand",), ("anchor", "position_m", "rpy_deg", "offset_m", "along_m"))
 SURFACE_KEYS = ("lateral_friction", "spinning_friction", "rolling_friction", "restitution")
 SURFACE_NAMES = {"lateral_friction": "lateral", "spinning_friction": "spinning", "rolling_friction": "rolling",
                  "restitution": "restitution"}
@@ -309,7 +309,13 @@ def _grip(node: Located, name: str, kind: PartKind, draws: Mapping[str, Draw]) -
                                         f"drawn; put the drawn part in offset_m")
             known[key] = value
     offset = _value(fields["offset_m"], f"{name}.held.offset_m", draws, sizes=(2, 3)) if "offset_m" in fields else None
-    return GripSpec(hand=hand, anchor=anchor, offset_m=offset, **known)
+    along = None
+    if "along_m" in fields:
+        if anchor is None:
+            raise fields["along_m"].error(f"{name}.held.along_m slides the grip along an anchor: give held.anchor"
+                                          f"{choices_hint('', kind.anchors)}")
+        along = _value(fields["along_m"], f"{name}.held.along_m", draws)
+    return GripSpec(hand=hand, anchor=anchor, offset_m=offset, along_m=along, **known)
 
 
 def _places(node: Located, objects: tuple[str, ...]) -> dict[str, tuple[float, float, float]]:

@@ -113,6 +113,39 @@ class PandaArm:
     def open_fingers(self) -> None:
         self.command_fingers(FINGERS_OPEN_M)
 
+    def width_between_fingers_m(self, object_name: str) -> float | None:
+        """How wide the object is between the open fingers, along their closing axis through the
+        tool point [m], from two rays cast inwards from just inside the pads; None when either
+        ray meets something else first or nothing (the object is not between the fingers, or is
+        wider than they open: a ray that starts inside it sees nothing)."""
+        body = self._resolve_body(object_name)
+        position, orientation = pybullet.getLinkState(self.body_id, self.tool_link_index, computeForwardKinematics=True,
+                                                      physicsClientId=self._client)[4:6]
+        closing = np.array(pybullet.getMatrixFromQuaternion(orientation)).reshape(3, 3)[:, 1]
+        centre = np.array(position)
+        reach = FINGERS_OPEN_M / 2 - 0.001
+        hits = pybullet.rayTestBatch([centre + reach * closing, centre - reach * closing], [centre, centre],
+                                     physicsClientId=self._client)
+        if any(hit[0] != body for hit in hits):
+            return None
+        (_, _, fraction_a, *_), (_, _, fraction_b, *_) = hits
+        return float(2 * reach - reach * (fraction_a + fraction_b))
+
+    def close_on(self, object_name: str) -> bool:
+        """Set-up only: open the fingers, then set them where the object between them stops
+        them, as closing would. False when the object is not between them."""
+        self._set_fingers(FINGERS_OPEN_M)
+        width = self.width_between_fingers_m(object_name)
+        if width is None:
+            return False
+        self._set_fingers(width)
+        return True
+
+    def _set_fingers(self, opening_m: float) -> None:
+        for index in self._finger_indices:
+            pybullet.resetJointState(self.body_id, index, opening_m / 2, physicsClientId=self._client)
+        self.command_fingers(opening_m)
+
     def pads_touch(self, object_name: str) -> bool:
         """Whether both finger pads are within PAD_TOUCH_M of the object (any of its links)."""
         body = self._resolve_body(object_name)

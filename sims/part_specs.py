@@ -195,28 +195,34 @@ class MeshSpec:
     rgba: tuple[float, float, float, float] = (0.8, 0.8, 0.8, 1.0)
 
 
-def pan_handle_end(spec: PanSpec) -> np.ndarray:
-    """Where a hand holds the pan, in the pan's frame [m]."""
-    return np.array([0.0, spec.radius_m + spec.handle_length_m - 0.03, spec.rim_height_m * 0.8])
+# An anchor: where a hand holds the part, in the part's frame [m], and the unit axis along
+# which a grip may sit further on or back (``held.along_m``: along the handle).
+Anchor = tuple[np.ndarray, np.ndarray]
 
 
-def spatula_handle(spec: SpatulaSpec) -> np.ndarray:
-    """The grasp point near the handle's end, in the spatula's (blade) frame [m]."""
+def pan_handle_end(spec: PanSpec) -> Anchor:
+    """Near the handle's end; along the handle (+y)."""
+    return (np.array([0.0, spec.radius_m + spec.handle_length_m - 0.03, spec.rim_height_m * 0.8]),
+            np.array([0.0, 1.0, 0.0]))
+
+
+def spatula_handle(spec: SpatulaSpec) -> Anchor:
+    """Near the handle's end, in the spatula's (blade) frame; along the rising handle, to its end."""
     rise = spec.handle_rise_rad
     reach = spec.handle_length_m * 0.85
-    return np.array([-spec.blade_length_m / 2 - 0.01 - math.cos(rise) * reach, 0.0,
-                     0.024 + math.sin(rise) * reach])
+    return (np.array([-spec.blade_length_m / 2 - 0.01 - math.cos(rise) * reach, 0.0, 0.024 + math.sin(rise) * reach]),
+            np.array([-math.cos(rise), 0.0, math.sin(rise)]))
 
 
-def lid_knob(spec: LidSpec) -> np.ndarray:
-    """The knob's grip point, in the lid's frame [m]."""
-    return np.array([0.0, 0.0, spec.knob_height_m])
+def lid_knob(spec: LidSpec) -> Anchor:
+    """The knob's top; along the knob (z)."""
+    return np.array([0.0, 0.0, spec.knob_height_m]), np.array([0.0, 0.0, 1.0])
 
 
 @dataclass(frozen=True)
 class PartType:
     """A part kind: its spec's dataclass, what its pose places, and its anchors (name → the
-    anchor's position in the part's frame, from its spec)."""
+    anchor from its spec: position in the part's frame and the axis a grip slides along)."""
 
     spec: type
     summary: str

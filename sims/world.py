@@ -82,12 +82,14 @@ def _nominal_part(spec: ObjectSpec):
 
 def grip_in_object(grip: GripSpec, part, draws: Mapping[str, Any] | None) -> np.ndarray:
     """The tool frame in the object's frame: the anchor, its position and turn, and (with draws)
-    its drawn offset; without draws, as the robot believes it."""
+    its drawn offset and shift along the anchor; without draws, as the robot believes it."""
     anchors = PART_TYPES[type_name(part)].anchors or {}
-    anchor = anchors[grip.anchor](part) if grip.anchor else np.zeros(3)
+    anchor, axis = anchors[grip.anchor](part) if grip.anchor else (np.zeros(3), np.zeros(3))
     position = anchor + np.asarray(resolve(grip.position_m, {}), float)
     if draws is not None and grip.offset_m is not None:
         position = position + _padded(resolve(grip.offset_m, draws))
+    if draws is not None and grip.along_m is not None:
+        position = position + float(resolve(grip.along_m, draws)) * axis
     return transform(position, rotation_rpy_deg(resolve(grip.rpy_deg, {})))
 
 
@@ -158,6 +160,7 @@ class PyBulletWorld:
             held_at = (tool_to_world @ np.linalg.inv(believed))[:3, 3]
             self.knowledge.left_at[spec.name] = held_at
             self.knowledge.taken_from[spec.name] = held_at.copy()
+            self.knowledge.tools_at_start[spec.held.hand] = tool_to_world
         self.station.settle(scene.settle_s)
 
     # --- World --------------------------------------------------------------------------------
@@ -286,9 +289,10 @@ def _station_spec(scene: SceneSpec, draws: Mapping[str, Any]) -> StationSpec:
 
 def _put_in_hand(station: Station, hand: str, object_name: str, transform_object_to_world: np.ndarray,
                  transform_object_to_tool: np.ndarray) -> np.ndarray:
-    """Set-up only: pose the arm by IK so the object sits at the given pose in its hand, fingers
-    1 cm apart, place the object there and grasp it — the scene is wrong if the pads do not
-    touch it there. Returns the tool's pose the arm reached (4x4, tool to world)."""
+    """Set-up only: pose the arm by IK so the object sits at the given pose in its hand, place
+    the object there, close the fingers on it and grasp — the scene is wrong if the object is
+    not between the fingers there (or wider than they open). Returns the tool's pose the arm
+    reached (4x4, tool to world)."""
     arm = station.arms[hand]
     tool_to_world = transform_object_to_world @ np.linalg.inv(transform_object_to_tool)
     solution = solve_ik(arm.kinematics, pin.SE3(tool_to_world), arm.joint_positions_rad())
@@ -298,9 +302,10 @@ def _put_in_hand(station: Station, hand: str, object_name: str, transform_object
     object_to_world = reached @ transform_object_to_tool
     pybullet.resetBasePositionAndOrientation(body, object_to_world[:3, 3], quaternion_xyzw(object_to_world[:3, :3]),
                                              physicsClientId=station.client_id)
-    if not arm.grasp(object_name):
-        raise SceneBuildError(f"the {hand} hand's finger pads do not both touch the {object_name} where the scene "
-                              f"has it held (its grip: held.anchor, held.position_m); move the grip onto the part")
+    if not arm.close_on(object_name) or not arm.grasp(object_name):
+        raise SceneBuildError(f"the {hand} hand's fingers do not close on the {object_name} where the scene has it "
+                              f"held (held.anchor, held.position_m, held.rpy_deg): it must lie between them, at most "
+                              f"8 cm across their closing axis (the tool's y); move or turn the grip")
     return reached
 
 

@@ -108,14 +108,15 @@ class PoseSpec:
 class GripSpec:
     """How a hand holds an object at t = 0: the tool frame in the object's frame, at the part's
     named ``anchor`` (or the object's origin) plus ``position_m``, turned by ``rpy_deg``
-    (default: the tool pointing down), plus ``offset_m`` — how far off this trial's grip is, which
-    the robot does not know."""
+    (default: the tool pointing down), plus ``offset_m`` and ``along_m`` (along the anchor's
+    axis: further up a handle) — how far off this trial's grip is, which the robot does not know."""
 
     hand: str
     anchor: str | None = None
     position_m: Value = (0.0, 0.0, 0.0)
     rpy_deg: Value = (180.0, 0.0, 0.0)
     offset_m: Value | None = None
+    along_m: Value | None = None
 
 
 @dataclass(frozen=True)

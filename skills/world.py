@@ -35,7 +35,8 @@ class Knowledge:
     declares (drawn ones left out); transforms_object_to_tool: how each held object sits in its
     hand, as the robot believes (the declared grip, without its drawn offset); left_at: where the
     robot last put each object down (from its hand's pose as it let go); taken_from: where it
-    last took hold of each (at t = 0: where the hand held it); grip_force_n: a hand's grip [N]
+    last took hold of each (at t = 0: where the hand held it); tools_at_start: each holding
+    hand's tool pose at t = 0 (4x4, tool to world, from its encoders); grip_force_n: a hand's grip [N]
     where a skill changed it from the arm's usual.
     """
 
@@ -44,6 +45,7 @@ class Knowledge:
     transforms_object_to_tool: dict[str, np.ndarray]
     left_at: dict[str, np.ndarray] = field(default_factory=dict)
     taken_from: dict[str, np.ndarray] = field(default_factory=dict)
+    tools_at_start: dict[str, np.ndarray] = field(default_factory=dict)
     grip_force_n: dict[str, float] = field(default_factory=dict)
 
     def place(self, name: str) -> np.ndarray:

@@ -2,8 +2,9 @@
 the wrist's bend.
 
 The hand brings the object flat, ``held_above_m`` over the entry edge's declared place and
-``start_gap_m`` short of it, with the tool pointing down and the slide along world +y; bends
-the wrist by Θ about world x (positive lifts the leading edge) and slides ``slide_m`` along +y.
+``start_gap_m`` short of it, the tool turned as it was at t = 0 (the hand's grip, however it
+holds the sheet) and the slide along world +y; bends the wrist by Θ about world x (positive
+lifts the leading edge) and slides ``slide_m`` along +y.
 ``lead_m`` is how far the leading edge is ahead of the grip, as the robot knows its grip. The
 still object's real edge sits off the declared place by the set-up's skew, and the grip off its
 declared place in the moving hand: Θ learns both.
@@ -18,7 +19,7 @@ import numpy as np
 import pinocchio as pin
 
 from skills.contract import ThetaSpec
-from skills.frames import TOOL_DOWN, transform
+from skills.frames import transform
 from skills.library import LibrarySkill, SkillParam
 from skills.motion import CartesianPath, Waypoint
 
@@ -29,10 +30,11 @@ def make_insert(world, params: Mapping[str, Any], theta: np.ndarray | None):
     """Back to the start, bend the wrist to Θ [deg], slide in."""
     bend_deg = params["bend_deg"] if theta is None else float(np.atleast_1d(theta)[0])
     edge = world.knowledge.place(params["entry"])
+    tool_turn = world.knowledge.tools_at_start[params["hand"]][:3, :3]
 
     def tool_pose(bend: float, slide_m: float) -> np.ndarray:
         grip = edge + np.array([0.0, -params["start_gap_m"] - params["lead_m"] + slide_m, params["held_above_m"]])
-        return transform(grip, pin.rpy.rpyToMatrix(np.radians(bend), 0, 0)) @ transform(np.zeros(3), TOOL_DOWN)
+        return transform(grip, pin.rpy.rpyToMatrix(np.radians(bend), 0, 0) @ tool_turn)
 
     def plan(_: pin.SE3):
         return [Waypoint(tool_pose(0.0, 0.0), 0.8), Waypoint(tool_pose(bend_deg, 0.0), 0.5),

@@ -51,9 +51,9 @@ def scoop_and_lift(scene_world, seed, standoff_m):
 
 
 def test_scoop_that_stops_short_pushes_the_egg_and_a_longer_one_lifts_it(scene_world):
-    """Seed 1: the blade drags the egg ahead instead of getting under it (physics, no dice)."""
-    short_on, short_egg = scoop_and_lift(scene_world, 1, standoff_m=0.0)
-    long_on, long_egg = scoop_and_lift(scene_world, 1, standoff_m=-0.1)
+    """Seed 2: the blade drags the egg ahead instead of getting under it (physics, no dice)."""
+    short_on, short_egg = scoop_and_lift(scene_world, 2, standoff_m=0.0)
+    long_on, long_egg = scoop_and_lift(scene_world, 2, standoff_m=-0.1)
     assert not short_on and short_egg[2] < 0.02  # still in the pan
     assert long_on and long_egg[2] > 0.05
 

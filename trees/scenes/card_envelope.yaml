@@ -23,7 +23,7 @@ objects:
     gap_m: $gap
     rgba: [0.93, 0.9, 0.82, 1.0]
     pose: {position_m: [0.28, -0.02, 0.16], offset_m: [0, 0, $edge_offset], rpy_deg: [$twist, 0, 0]}
-    held: {hand: left, position_m: [0, 0.18, 0]}
+    held: {hand: left, position_m: [0, 0.18, 0], rpy_deg: [90, 0, 0]}    # pinched across, from +y
   card:
     part: box
     half_extents_m: [0.07, 0.08, 0.0004]     # a postcard
@@ -31,7 +31,7 @@ objects:
     friction: 0.3
     rgba: [0.8, 0.15, 0.35, 1.0]
     pose: {position_m: [0.28, -0.15, 0.18]}
-    held: {hand: right, position_m: [0, -0.07, 0], offset_m: $grip_jitter}
+    held: {hand: right, position_m: [0, -0.07, 0], rpy_deg: [90, 0, 180], offset_m: $grip_jitter}   # from -y
 regions:
   card: card
   envelope: envelope

@@ -48,7 +48,7 @@ objects:
     friction: $blade_friction
     rgba: [0.2, 0.7, 0.9, 1.0]   # light blue: far in colour from the dark pan and the brown cookie (the tracker and the votes need it)
     pose: {position_m: [0.21, 0.07, 0.08], rpy_deg: [0, 2.8647889756541165, 0]}
-    held: {hand: right, anchor: handle, offset_m: [$grip_offset, 0, 0]}
+    held: {hand: right, anchor: handle, along_m: $grip_offset}   # further up or down the handle
 deformable: [cookie]
 regions:
   turner.blade: {object: turner, links: [-1]}

@@ -22,7 +22,7 @@ draws:
   egg_offset: {polar: [0.0, 0.035]}       # where it lies from the pan's centre
   pan_friction: {uniform: [0.15, 0.7]}
   blade_friction: {uniform: [0.1, 0.5]}
-  grip_offset: {uniform: [-0.01, 0.01]}   # the spatula's shift along its handle in the hand
+  grip_offset: {uniform: [-0.01, 0.01]}   # where the hand holds the handle, off the usual place
 objects:
   pan:
     part: pan
@@ -45,7 +45,7 @@ objects:
     part: spatula
     friction: $blade_friction
     pose: {position_m: [0.21, 0.05, 0.08], rpy_deg: [0, 2.8647889756541165, 0]}
-    held: {hand: right, anchor: handle, offset_m: [$grip_offset, 0, 0]}
+    held: {hand: right, anchor: handle, along_m: $grip_offset}   # further up or down the handle
 regions:
   spatula: spatula
   spatula.blade: {object: spatula, links: [-1]}

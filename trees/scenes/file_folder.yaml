@@ -23,13 +23,13 @@ objects:
     length_m: 0.30
     gap_m: $gap
     pose: {position_m: [0.28, -0.02, 0.16], offset_m: [0, 0, $edge_offset], rpy_deg: [$twist, 0, 0]}
-    held: {hand: left, position_m: [0, 0.28, 0]}
+    held: {hand: left, position_m: [0, 0.28, 0], rpy_deg: [90, 0, 0]}    # pinched across, from +y
   file:
     part: bending_sheet
     half_extents_m: [0.09, 0.13, 0.0005]
     rgba: [0.85, 0.12, 0.1, 1.0]
     pose: {position_m: [0.28, -0.20, 0.18]}
-    held: {hand: right, position_m: [0, -0.11, 0], offset_m: $grip_jitter}
+    held: {hand: right, position_m: [0, -0.11, 0], rpy_deg: [90, 0, 180], offset_m: $grip_jitter}   # from -y
 regions:
   file: file
   folder: folder

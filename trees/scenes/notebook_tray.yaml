@@ -1,7 +1,8 @@
-# A new daily task's scene, in YAML only: put a printed notebook on a tray (Op.1). The right hand
-# holds the notebook by its middle; the tray stands up to 3 cm off its declared place. The tray's
-# inside is 2 cm wider than the notebook on every side, so an aim 2 cm off lands the notebook on
-# the rim, tilted: the camera sees it over the tray but off centre, and the aim moves by δ.
+# A new daily task's scene, in YAML only: put a printed pocket notebook on a tray (Op.1). The right
+# hand holds the notebook by its middle, the fingers across its 7 cm width (a Panda opens 8 cm);
+# the tray stands up to 3 cm off its declared place. The tray's inside is 1.7 cm wider than the
+# notebook on every side, so an aim 2 cm off lands the notebook on the rim, tilted: the camera
+# sees it over the tray but off centre, and the aim moves by δ.
 format: contact-executive/scene/1
 scene: notebook_tray
 description: put a printed notebook on a tray (Op.1)
@@ -13,7 +14,7 @@ draws:
 objects:
   tray:
     part: tray
-    half_extents_m: [0.07, 0.09]
+    half_extents_m: [0.07, 0.055]
     thickness_m: 0.004
     rim_height_m: 0.015
     mass_kg: 0.0              # fixed on the table
@@ -22,7 +23,7 @@ objects:
     pose: {position_m: [0.30, 0.0, 0.0], offset_m: $tray_offset}
   notebook:
     part: box
-    half_extents_m: [0.05, 0.07, 0.008]
+    half_extents_m: [0.05, 0.035, 0.008]
     mass_kg: $notebook_mass
     friction: $notebook_friction
     texture: textures/notebook_cover.png

@@ -21,7 +21,7 @@ objects:
     length_m: 0.30
     gap_m: $gap
     pose: {position_m: [0.28, -0.07, 0.18], rpy_deg: [0, 0, 180]}
-    held: {hand: right, position_m: [0, 0.28, 0], rpy_deg: [180, 0, 180], offset_m: $grip_jitter}
+    held: {hand: right, position_m: [0, 0.28, 0], rpy_deg: [90, 0, 0], offset_m: $grip_jitter}   # from -y
   card:
     part: box
     half_extents_m: [0.09, 0.13, 0.0005]
@@ -30,7 +30,7 @@ objects:
     rgba: [0.95, 0.8, 0.15, 1.0]
     pose: {position_m: [0.28, 0.11, 0.16], offset_m: [0, 0, $edge_offset], rpy_deg: [$twist, 0, 0],
            pivot_m: [0, -0.13, 0]}      # twisted about its entry edge
-    held: {hand: left, position_m: [0, 0.11, 0]}
+    held: {hand: left, position_m: [0, 0.11, 0], rpy_deg: [90, 0, 0]}    # pinched across, from +y
 places:
   entry: [0.28, -0.02, 0.16]     # the card's entry edge, middle
 regions:

@@ -1,0 +1,31 @@
+format: contact-executive/scene/1
+scene: soap_dish
+description: drop a bar of soap onto a soap dish
+draws:
+  dish_offset: {polar: [0.0, 0.02]}
+objects:
+  dish:
+    part: tray
+    half_extents_m: [0.06, 0.08]
+    rim_height_m: 0.012
+    rgba: [0.3, 0.6, 0.55, 1.0]
+    pose: {position_m: [0.3, 0.0, 0.0], offset_m: $dish_offset}
+  soap:
+    part: box
+    half_extents_m: [0.045, 0.03, 0.012]   # 6 cm across the fingers (a Panda opens 8)
+    mass_kg: 0.1
+    rgba: [0.95, 0.75, 0.8, 1.0]
+    pose: {position_m: [0.25, -0.2, 0.12]}
+    held: {hand: right}
+regions:
+  soap: soap
+  dish: dish
+  table: table
+skills:
+  drop_soap: {skill: drop_onto, hand: right, object: soap, onto: dish, height_m: 0.04}
+truths:
+  soap_in_dish:
+    all:
+      - {contact: [soap, dish]}
+      - {centred: [soap, dish], within_m: 0.035}
+      - {upright: soap, within_deg: 5.0}
