@@ -190,12 +190,12 @@ def markdown(rows: dict, exp1: dict, exp2: dict, args, figures: dict) -> str:
         "blade that grips the egg better than the pan holds it pushes the egg ahead instead of "
         "getting under it.",
         "- Experiment 2, with recovery: the scoop's aim is corrected along both axes from δ and the "
-        "group restarts from the scoop if the egg falls, so nearly every egg is served. What is left "
-        "is an egg that ends up behind the blade against the near rim (seed 27): a push along +x "
-        "cannot get under it, and the shake (a jerk away from the robot) moves it further back."
-        + (" With tracked regions two more run out of scoops (seeds 30, 43 in the last run): δ kept "
-           "pointing away from the pan, the aim with it (past 1 m), which says the egg's tracked "
-           "region had left the egg (on seed 30 the egg ended on the table)." if tracked else ""),
+        "group restarts from the scoop if the egg falls or the scoops run out. The failed trials "
+        "above say, each in the tree's words, what was left: the camera that could not tell, or a "
+        "goal it could not vouch for within δ's bound.",
+        "- Skills plan from what the robot knows — the declared places and the grip as declared — "
+        "while each trial draws where the hand really holds the spatula (±1 cm along its handle) "
+        "and the file (±2 mm): the camera's δ has those to correct too.",
         ("- The regions are tracked as the paper's were: each taken once at t = 0, then followed "
          "from frames every 0.2 s (planar objects by the particle filter, the egg by graph cuts). "
          "The segmentation the checks are scored against is the renderer's; it leaves out strips "

@@ -15,7 +15,7 @@ draws:
   cookie_offset: {polar: [0.0, 0.035]}
   pan_friction: {uniform: [0.2, 0.7]}
   blade_friction: {uniform: [0.1, 0.4]}
-  grip_offset: {uniform: [-0.01, 0.01]}
+  grip_offset: {uniform: [-0.004, 0.004]}
 objects:
   pan:
     part: pan

@@ -22,7 +22,7 @@ draws:
   egg_offset: {polar: [0.0, 0.035]}       # where it lies from the pan's centre
   pan_friction: {uniform: [0.15, 0.7]}
   blade_friction: {uniform: [0.1, 0.5]}
-  grip_offset: {uniform: [-0.01, 0.01]}   # where the hand holds the handle, off the usual place
+  grip_offset: {uniform: [-0.004, 0.004]} # where the hand holds the handle, off the usual place [m]
 objects:
   pan:
     part: pan

@@ -1,0 +1,89 @@
+"""The PyBullet world builds what a scene file says: parts from files beside it, surfaces,
+textures, seeded draws, what the robot knows apart from what was drawn."""
+
+import shutil
+
+import numpy as np
+import pybullet
+import pybullet_data
+import pytest
+
+from executive.loader import read_scene
+from executive.worlds import build_world
+
+SCENE = """\
+format: contact-executive/scene/1
+scene: files
+description: parts from files beside the scene
+draws:
+  shift: {uniform: [-0.02, 0.02]}
+  cube_spin: {choice: [0.0, 45.0, 90.0]}
+objects:
+  cube:
+    part: urdf
+    file: cube.urdf           # pybullet_data's 1 m cube
+    scale: 0.05
+    pose: {position_m: [0.35, 0.0, 0.026], offset_m: [$shift, 0.0], rpy_deg: [0, 0, $cube_spin]}
+    surface: {lateral_friction: 0.9, spinning_friction: 0.01, rolling_friction: 0.002, restitution: 0.3}
+  block:
+    part: mesh
+    file: cube.obj
+    scale: 0.04
+    mass_kg: 0.2
+    pose: {position_m: [0.3, -0.1, 0.03]}
+  card:
+    part: box
+    half_extents_m: [0.04, 0.03, 0.002]
+    texture: card.png
+    pose: {position_m: [0.2, 0.0, 0.002]}
+regions:
+  cube: cube
+  block: block
+skills:
+  push: {skill: place_on, hand: right, object: cube, onto: cube, rest_height_m: 0.03}
+truths:
+  cube_up: {above: cube, z_m: 0.0}
+"""
+
+
+@pytest.fixture
+def scene_file(tmp_path):
+    for name in ("cube.urdf", "cube.obj"):
+        shutil.copy(f"{pybullet_data.getDataPath()}/{name}", tmp_path / name)
+    shutil.copy(f"{pybullet_data.getDataPath()}/checker_blue.png", tmp_path / "card.png")
+    path = tmp_path / "files.yaml"
+    path.write_text(SCENE)
+    return path
+
+
+def test_parts_from_files_beside_the_scene_are_built_with_their_surfaces(scene_file):
+    world, evaluation, draws = build_world(read_scene(scene_file), 4)
+    try:
+        station = world.station
+        client = station.client_id
+        cube = station.body("cube")
+        lateral, restitution, rolling, spinning = (pybullet.getDynamicsInfo(cube, -1, physicsClientId=client)[i]
+                                                   for i in (1, 5, 6, 7))
+        assert (lateral, restitution, rolling, spinning) == pytest.approx((0.9, 0.3, 0.002, 0.01))
+        position, orientation = station.pose("cube")
+        assert position[0] == pytest.approx(0.35 + draws["shift"], abs=2e-3)
+        yaw_deg = np.degrees(pybullet.getEulerFromQuaternion(orientation)[2])
+        assert yaw_deg == pytest.approx(draws["cube_spin"], abs=0.5)
+        assert station.pose("block")[0][2] > 0.0 and evaluation.ground_truth() == {"cube_up": True}
+        # The robot knows the cube's declared place, not where the draw put it.
+        np.testing.assert_allclose(world.knowledge.place("cube"), [0.35, 0.0, 0.026])
+        assert world.start_region("block").view.mask.any()
+    finally:
+        evaluation.close()
+
+
+def test_the_same_seed_draws_the_same_scene_and_another_seed_another(scene_file):
+    scene = read_scene(scene_file)
+    firsts = [build_world(scene, seed) for seed in (4, 4, 5)]
+    try:
+        poses = [np.concatenate(world.station.pose("cube")) for world, _, _ in firsts]
+        np.testing.assert_array_equal(poses[0], poses[1])
+        assert not np.array_equal(poses[0], poses[2])
+    finally:
+        for _, evaluation, _ in firsts:
+            evaluation.close()
