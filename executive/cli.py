@@ -157,8 +157,7 @@ def _skills(args: argparse.Namespace) -> int:
     """The library's skills and their parameters; with a scene (a shipped name or a scene file),
     that scene's skills: what each moves, the Θ it takes and its bounds, what it needs in hand,
     what it recovers."""
-    from executive.loader import DEFAULT_WORLD, SceneReader
-    from executive.yaml_source import Located
+    from executive.loader import read_scene
     from skills.library import all_skills
     if args.scene is None:
         for entry in all_skills().values():
@@ -167,7 +166,7 @@ def _skills(args: argparse.Namespace) -> int:
                                for param in entry.params)
             print(f"{entry.name}: {entry.summary} ({theta}; params: {params})")
         return EXIT_SUCCESS
-    scene = SceneReader(DEFAULT_WORLD).scene(Located(args.scene, "(command line)", 1, 1), Path.cwd() / "_")
+    scene = read_scene(args.scene)
     held = ", ".join(scene.held_at_start) or "nothing"
     print(f"{scene.name} ({scene.path}; hands hold {held} at t = 0):")
     for contract in scene.contracts.values():

@@ -212,10 +212,13 @@ class SceneReader:
 
 
 def read_scene(argument: str | Path, world: str = DEFAULT_WORLD) -> SceneSpec:
-    """A scene file, or a shipped scene by name."""
+    """A scene file, or a shipped scene by name (a name that is neither says the shipped ones)."""
     shipped = shipped_scenes()
     path = Path(argument)
-    if not path.is_file() and str(argument) in shipped:
+    if not path.is_file():
+        if str(argument) not in shipped:
+            raise TaskFileError(str(argument), 1, 1, f"no such scene file, nor a shipped scene"
+                                                     f"{choices_hint(str(argument), shipped)}")
         path = shipped[str(argument)]
     return SceneReader(world).scene_file(path)
 

@@ -9,7 +9,8 @@ without unit.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields
+from collections.abc import Callable
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 
@@ -226,12 +227,12 @@ class PartType:
 
     spec: type
     summary: str
-    anchors: dict = None  # type: ignore[assignment]
+    anchors: dict[str, Callable] = field(default_factory=dict)
     files: tuple[str, ...] = ()
 
     def kind(self, name: str) -> PartKind:
-        return PartKind(name, self.summary, {field.name: field.default for field in fields(self.spec)},
-                        tuple(self.anchors or {}), self.files)
+        return PartKind(name, self.summary, {each.name: each.default for each in fields(self.spec)},
+                        tuple(self.anchors), self.files)
 
 
 PART_TYPES: dict[str, PartType] = {

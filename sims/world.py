@@ -83,7 +83,7 @@ def _nominal_part(spec: ObjectSpec):
 def grip_in_object(grip: GripSpec, part, draws: Mapping[str, Any] | None) -> np.ndarray:
     """The tool frame in the object's frame: the anchor, its position and turn, and (with draws)
     its drawn offset and shift along the anchor; without draws, as the robot believes it."""
-    anchors = PART_TYPES[type_name(part)].anchors or {}
+    anchors = PART_TYPES[type_name(part)].anchors
     anchor, axis = anchors[grip.anchor](part) if grip.anchor else (np.zeros(3), np.zeros(3))
     position = anchor + np.asarray(resolve(grip.position_m, {}), float)
     if draws is not None and grip.offset_m is not None:

@@ -95,24 +95,23 @@ def test_validate_prints_a_scene_files_error_and_exits_2_without_a_traceback(tmp
     assert f"{tmp_path / 'soap_dish.yaml'}:{place_of(broken, 'trey')}: unknown part 'trey'" in result.stderr
 
 
-def test_a_scene_whose_grip_is_off_its_part_is_refused_when_built(tmp_path, scene_world):
-    from sims.world import SceneBuildError
-    path = tmp_path / "soap_dish.yaml"
-    path.write_text(SCENE.replace("held: {hand: right}", "held: {hand: right, position_m: [0, 0, 0.08]}"))
-    with pytest.raises(SceneBuildError, match="fingers do not close on the soap"):
-        with scene_world(str(path), 0):
-            pass
-
-
 def test_a_shipped_scene_is_read_by_name():
     assert read_scene("lid_on_pan").skill_names == ("place_lid", "take_lid_off", "grip_harder")
 
 
-def test_an_object_wider_than_the_open_fingers_cannot_be_held_across_them(tmp_path, scene_world):
-    """The soap turned so its 9 cm side lies across the fingers: a Panda opens 8 cm."""
+UNGRASPABLE = {
+    "a grip 8 cm above the soap": ("held: {hand: right}", "held: {hand: right, position_m: [0, 0, 0.08]}"),
+    "the soap's 9 cm side across the fingers (a Panda opens 8 cm)": (
+        "half_extents_m: [0.045, 0.03, 0.012]", "half_extents_m: [0.03, 0.045, 0.012]"),
+}
+
+
+@pytest.mark.parametrize("case", list(UNGRASPABLE))
+def test_a_scene_whose_hand_cannot_close_on_what_it_holds_is_refused_when_built(tmp_path, scene_world, case):
     from sims.world import SceneBuildError
+    old, new = UNGRASPABLE[case]
     path = tmp_path / "soap_dish.yaml"
-    path.write_text(SCENE.replace("half_extents_m: [0.045, 0.03, 0.012]", "half_extents_m: [0.03, 0.045, 0.012]"))
-    with pytest.raises(SceneBuildError, match="at most 8 cm across"):
+    path.write_text(SCENE.replace(old, new))
+    with pytest.raises(SceneBuildError, match="fingers do not close on the soap .* at most 8 cm across"):
         with scene_world(str(path), 0):
             pass
