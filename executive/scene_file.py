@@ -237,10 +237,7 @@ def _object(name: str, node: Located, path: Path, part_kinds: Mapping[str, PartK
             earlier: list[str]) -> ObjectSpec:
     if not isinstance(node.value, dict) or "part" not in node.value:
         raise node.error(f"object {name!r} needs a 'part'{choices_hint('', part_kinds)}")
-    kind = part_kinds.get(str(node.value["part"].value))
-    if kind is None:
-        choice(node.value["part"], "part", part_kinds)
-        raise AssertionError("unreachable: choice raised")
+    kind = part_kinds[choice(node.value["part"], "part", part_kinds)]
     fields = mapping(node, f"object {name!r} ({kind.name})", ("part",), OBJECT_KEYS[1:] + tuple(kind.fields))
     values: dict[str, Value] = {}
     for field_name, default in kind.fields.items():
