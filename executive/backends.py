@@ -76,8 +76,20 @@ class _Worker:
         self.job = None
 
     def give(self, job) -> None:
+        """Send the job; a worker that died before it could take it is found by its sentinel,
+        and its job recorded as a crash, like one that died running it."""
         self.job = job
-        self.connection.send(job)
+        try:
+            self.connection.send(job)
+        except (BrokenPipeError, ConnectionResetError):
+            pass
+
+    def dismiss(self) -> None:
+        """Tell an idle worker to end; one already gone needs no telling."""
+        try:
+            self.connection.send(None)
+        except (BrokenPipeError, ConnectionResetError):
+            pass
 
     def stop(self) -> None:
         if self.process.is_alive():
@@ -110,7 +122,7 @@ def _process_trials(run: Callable[[Any], dict], jobs: Sequence, workers: int) ->
                 if pending:
                     worker.give(pending.pop())
         for worker in pool:
-            worker.connection.send(None)
+            worker.dismiss()
     finally:
         # a second Ctrl-C while the workers are stopped would leave some running
         signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})

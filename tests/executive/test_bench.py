@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 
 from executive.bench import TrialJob, run_trial, summarise
+from trees import shipped_tasks
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -137,8 +138,9 @@ def test_interrupted_bench_summarises_the_trials_it_finished(tmp_path, short_lid
     assert workers and not any(_running(worker) for worker in workers)  # no worker left running
 
 
-def test_bench_exits_1_when_a_worker_dies_and_still_runs_the_other_trials(tmp_path, short_lid_task):
-    process = _start_bench(tmp_path, short_lid_task, trials=2)
+def test_bench_exits_1_when_a_worker_dies_and_still_runs_the_other_trials(tmp_path):
+    # The whole lid task (seconds a trial), so the kill lands while the worker's trial runs.
+    process = _start_bench(tmp_path, shipped_tasks()["lid_on_pan"], trials=2)
     try:
         _wait_for(lambda: bool(_workers(process.pid)))
         os.kill(_workers(process.pid)[0], signal.SIGKILL)  # as the out-of-memory killer would
