@@ -48,8 +48,8 @@ class BenchOptions:
 
 @dataclass(frozen=True)
 class TrialJob:
-    """One trial, as sent to a worker. perception: None keeps the task's; fixed_draws: the
-    scene's parameters instead of drawing them from the seed; keep_logs: keep its log and
+    """One trial, as sent to a worker. perception: None keeps the task's; fixed_draws: some of the
+    scene's draws by name instead of drawing them from the seed; keep_logs: keep its log and
     pictures in out_dir/seed<N>/."""
 
     task_path: str

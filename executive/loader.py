@@ -194,14 +194,10 @@ class SceneReader:
     def scene(self, node: Located, task_path: Path) -> SceneSpec:
         """``scene:`` — a shipped scene's name, or a scene file relative to the task file."""
         value = _string(node, "scene")
-        shipped = shipped_scenes()
-        target = (task_path.parent / value).resolve()
-        if not target.is_file():
-            if value in shipped:
-                target = shipped[value]
-            else:
-                raise node.error(f"no scene file {value!r} beside the task, nor a shipped scene"
-                                 f"{choices_hint(value, shipped)}")
+        target = _scene_path(value, task_path.parent)
+        if target is None:
+            raise node.error(f"no scene file {value!r} beside the task, nor a shipped scene"
+                             f"{choices_hint(value, shipped_scenes())}")
         return self.scene_file(target)
 
     def scene_file(self, path: Path) -> SceneSpec:
@@ -213,14 +209,19 @@ class SceneReader:
 
 def read_scene(argument: str | Path, world: str = DEFAULT_WORLD) -> SceneSpec:
     """A scene file, or a shipped scene by name (a name that is neither says the shipped ones)."""
-    shipped = shipped_scenes()
-    path = Path(argument)
-    if not path.is_file():
-        if str(argument) not in shipped:
-            raise TaskFileError(str(argument), 1, 1, f"no such scene file, nor a shipped scene"
-                                                     f"{choices_hint(str(argument), shipped)}")
-        path = shipped[str(argument)]
+    path = _scene_path(str(argument), Path.cwd())
+    if path is None:
+        raise TaskFileError(str(argument), 1, 1, f"no such scene file, nor a shipped scene"
+                                                 f"{choices_hint(str(argument), shipped_scenes())}")
     return SceneReader(world).scene_file(path)
+
+
+def _scene_path(value: str, folder: Path) -> Path | None:
+    """A scene file relative to ``folder``, else the shipped scene of that name, else None."""
+    target = folder / value
+    if target.is_file():
+        return target
+    return shipped_scenes().get(value)
 
 
 def _load_task(path: Path, templates: dict[str, OpTemplate], stack: tuple[Path, ...], scenes: SceneReader) -> TaskSpec:

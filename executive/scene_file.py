@@ -316,8 +316,10 @@ def _grip(node: Located, name: str, kind: PartKind, draws: Mapping[str, Draw]) -
 
 
 def _places(node: Located, objects: tuple[str, ...]) -> dict[str, tuple[float, float, float]]:
+    if not isinstance(node.value, dict):
+        raise node.error(f"places must be a mapping, got {kind_of(node.value)}")
     places = {}
-    for name, value in mapping(node, "places", (), tuple(node.value) if isinstance(node.value, dict) else ()).items():
+    for name, value in node.value.items():
         if name in objects:
             raise node.key_error(name, f"place {name!r} is an object's name: an object's declared position "
                                        f"is a place already")

@@ -44,10 +44,6 @@ class UnknownWorld(LookupError):
     """A world backend name no installed package provides; names the ones there are."""
 
 
-def world_names() -> list[str]:
-    return sorted(point.name for point in importlib.metadata.entry_points(group=ENTRY_POINT_GROUP))
-
-
 def load_world(name: str = DEFAULT_WORLD) -> WorldBackend:
     points = {point.name: point for point in importlib.metadata.entry_points(group=ENTRY_POINT_GROUP)}
     if name not in points:

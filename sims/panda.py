@@ -77,11 +77,8 @@ class PandaArm:
         """Teleport the joints (set-up only, before the world runs) and hold them there."""
         for index, angle in zip(self._arm_indices, q_rad):
             pybullet.resetJointState(self.body_id, index, float(angle), physicsClientId=self._client)
-        for index in self._finger_indices:
-            pybullet.resetJointState(self.body_id, index, finger_opening_m / 2,
-                                     physicsClientId=self._client)
+        self._set_fingers(finger_opening_m)
         self.command_joint_positions(q_rad)
-        self.command_fingers(finger_opening_m)
 
     def joint_positions_rad(self) -> np.ndarray:
         states = pybullet.getJointStates(self.body_id, self._arm_indices, physicsClientId=self._client)

@@ -22,6 +22,7 @@ from perception.hierarchy import ObjectView, Relation
 from sims.camera import CameraSpec, Frame, bodies_mask, render, render_alone
 from sims.ground_truth import true_relation
 from sims.panda import GraspSpec, PandaArm
+from skills.frames import transform
 
 TABLE_TOP_HALF_EXTENTS_M = (0.65, 0.8, 0.02)
 TABLE_CENTRE_X_M = 0.15
@@ -59,14 +60,6 @@ class PhysicsSpec:
     @property
     def substeps(self) -> int:
         return max(1, round(self.control_period_s / self.time_step_s))
-
-
-def transform(position: np.ndarray, rotation: np.ndarray = np.eye(3)) -> np.ndarray:
-    """4x4 homogeneous transform from a position [m] and a rotation matrix."""
-    matrix = np.eye(4)
-    matrix[:3, :3] = rotation
-    matrix[:3, 3] = position
-    return matrix
 
 
 def mount(x_m: float, y_m: float, yaw_rad: float) -> np.ndarray:

@@ -80,21 +80,17 @@ def _nominal_part(spec: ObjectSpec):
     return part.spec(**{field.name: known.get(field.name, field.default) for field in fields(part.spec)})
 
 
-def grip_in_object(grip: GripSpec, part, draws: Mapping[str, Any] | None) -> np.ndarray:
-    """The tool frame in the object's frame: the anchor, its position and turn, and (with draws)
-    its drawn offset and shift along the anchor; without draws, as the robot believes it."""
-    anchors = PART_TYPES[type_name(part)].anchors
-    anchor, axis = anchors[grip.anchor](part) if grip.anchor else (np.zeros(3), np.zeros(3))
+def grip_in_object(grip: GripSpec, kind: str, part, draws: Mapping[str, Any] | None) -> np.ndarray:
+    """The tool frame in the object's frame (``part``: its spec, of part ``kind``): the anchor,
+    its position and turn, and (with draws) its drawn offset and shift along the anchor; without
+    draws, as the robot believes it."""
+    anchor, axis = PART_TYPES[kind].anchors[grip.anchor](part) if grip.anchor else (np.zeros(3), np.zeros(3))
     position = anchor + np.asarray(resolve(grip.position_m, {}), float)
     if draws is not None and grip.offset_m is not None:
         position = position + _padded(resolve(grip.offset_m, draws))
     if draws is not None and grip.along_m is not None:
         position = position + float(resolve(grip.along_m, draws)) * axis
     return transform(position, rotation_rpy_deg(resolve(grip.rpy_deg, {})))
-
-
-def type_name(part) -> str:
-    return next(name for name, kind in PART_TYPES.items() if kind.spec is type(part))
 
 
 class PyBulletWorld:
@@ -152,8 +148,8 @@ class PyBulletWorld:
         for spec in scene.objects:
             if spec.held is None:
                 continue
-            actual = grip_in_object(spec.held, parts[spec.name], draws)
-            believed = grip_in_object(spec.held, _nominal_part(spec), None)
+            actual = grip_in_object(spec.held, spec.part, parts[spec.name], draws)
+            believed = grip_in_object(spec.held, spec.part, _nominal_part(spec), None)
             tool_to_world = _put_in_hand(self.station, spec.held.hand, spec.name, poses[spec.name],
                                          np.linalg.inv(actual))
             self.knowledge.transforms_object_to_tool[spec.name] = np.linalg.inv(believed)
@@ -232,10 +228,6 @@ class PyBulletEvaluation:
 
     def close(self) -> None:
         self.station.close()
-
-    @property
-    def closed(self) -> bool:
-        return self.station.client_id < 0
 
     def _holds(self, predicate: Predicate) -> bool:
         kind, objects, station = predicate.kind, predicate.objects, self.station

@@ -9,9 +9,6 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-# Tool z (the approach axis of the Panda hand) pointing down, tool x along world x.
-TOOL_DOWN = pin.rpy.rpyToMatrix(np.pi, 0.0, 0.0)
-
 
 def transform(position: np.ndarray, rotation: np.ndarray = np.eye(3)) -> np.ndarray:
     """4x4 homogeneous transform from a position [m] and a rotation matrix."""

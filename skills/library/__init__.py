@@ -24,7 +24,6 @@ from skills.contract import SkillContract, ThetaSpec
 from skills.skill import Skill
 
 ENTRY_POINT_GROUP = "contact_executive.skills"
-PARAM_KINDS = ("hand", "object", "place", "number", "vector")
 
 
 @dataclass(frozen=True)
@@ -56,9 +55,6 @@ class LibrarySkill:
     held_before: bool = False
     held_after: bool = False
     recovers: tuple[str, ...] = ()
-
-    def param(self, name: str) -> SkillParam:
-        return next(param for param in self.params if param.name == name)
 
     def contract(self, name: str, params: Mapping[str, Any],
                  scene_skills: Mapping[str, tuple[str, str]]) -> SkillContract:

@@ -17,8 +17,9 @@ import numpy as np
 import pinocchio as pin
 
 from skills.contract import ThetaSpec
-from skills.frames import tool_pose_for, transform
+from skills.frames import transform
 from skills.library import LibrarySkill, SkillParam
+from skills.library.holding import held_position, held_waypoint
 from skills.motion import CartesianPath, Grasp, Hold, Release, SkillSequence, Waypoint
 from skills.primitives import slide
 
@@ -27,11 +28,6 @@ _HAND = SkillParam("hand", "hand", "the hand that holds the object")
 _OBJECT = SkillParam("object", "object", "what the hand moves")
 _RETREAT = SkillParam("retreat_m", "vector", "how the hand withdraws after letting go (x, y, z) [m, world]",
                       (0.0, 0.0, 0.08))
-
-
-def _waypoint(world, object_name: str, position_world: np.ndarray, duration_s: float) -> Waypoint:
-    return Waypoint(tool_pose_for(transform(position_world), world.knowledge.transforms_object_to_tool[object_name]),
-                    duration_s)
 
 
 def take_hold(world, hand: str, object_name: str, reach_above_m: float = 0.06) -> list:
@@ -59,10 +55,6 @@ def let_go(world, hand: str, object_name: str, retreat_m=(0.0, 0.0, 0.08)) -> li
             slide("retreat", arm, retreat, max(0.5, 4.0 * float(np.linalg.norm(retreat))), world.control_period_s)]
 
 
-def _held_position(world, object_name: str, tool_now: pin.SE3) -> np.ndarray:
-    return (tool_now.homogeneous @ world.knowledge.transforms_object_to_tool[object_name])[:3, 3]
-
-
 def make_place_on(world, params: Mapping[str, Any], theta: np.ndarray | None):
     """Carry the object up to ``clearance_m`` above both where it is and the place's rest height,
     over the aim (place − Θ), ``approach_m`` above its rest, lower it to rest (its frame
@@ -74,12 +66,12 @@ def make_place_on(world, params: Mapping[str, Any], theta: np.ndarray | None):
     rest = aim + [0, 0, params["rest_height_m"]]
 
     def plan(tool_now: pin.SE3):
-        now = _held_position(world, name, tool_now)
+        now = held_position(world, name, tool_now)
         clear_z = max(now[2], params["rest_height_m"] + 0.002) + params["clearance_m"]
         world.knowledge.left_at[name] = rest.copy()
-        return [_waypoint(world, name, np.array([*now[:2], clear_z]), 0.6),
-                _waypoint(world, name, rest + [0, 0, params["approach_m"]], 1.0),
-                _waypoint(world, name, rest, 0.8)]
+        return [held_waypoint(world, name, transform(np.array([*now[:2], clear_z])), 0.6),
+                held_waypoint(world, name, transform(rest + [0, 0, params["approach_m"]]), 1.0),
+                held_waypoint(world, name, transform(rest), 0.8)]
     return SkillSequence(params["name"], take_hold(world, hand, name) + [
         CartesianPath(f"lower_{name}", arm, plan, period), Hold(f"settle_{name}", arm, 0.3, period)]
         + let_go(world, hand, name, params["retreat_m"]))
@@ -94,11 +86,11 @@ def make_take_off(world, params: Mapping[str, Any], theta: np.ndarray | None):
     aside = world.knowledge.place(params["to"]) + np.array([*(-standoff), 0.0])
 
     def plan(tool_now: pin.SE3):
-        now = _held_position(world, name, tool_now)
+        now = held_position(world, name, tool_now)
         world.knowledge.left_at[name] = aside + [0, 0, params["rest_height_m"]]
-        return [_waypoint(world, name, now + [0, 0, params["lift_m"]], params["lift_s"]),
-                _waypoint(world, name, aside + [0, 0, params["carry_height_m"]], 1.0),
-                _waypoint(world, name, aside + [0, 0, params["rest_height_m"]], 0.6)]
+        return [held_waypoint(world, name, transform(now + [0, 0, params["lift_m"]]), params["lift_s"]),
+                held_waypoint(world, name, transform(aside + [0, 0, params["carry_height_m"]]), 1.0),
+                held_waypoint(world, name, transform(aside + [0, 0, params["rest_height_m"]]), 0.6)]
     return SkillSequence(params["name"], take_hold(world, hand, name) + [
         CartesianPath(f"lift_{name}_aside", arm, plan, period)] + let_go(world, hand, name, params["retreat_m"]))
 

@@ -18,9 +18,10 @@ import numpy as np
 import pinocchio as pin
 
 from skills.contract import ThetaSpec
-from skills.frames import tool_pose_for, transform
+from skills.frames import transform
 from skills.library import LibrarySkill, SkillParam
-from skills.motion import CartesianPath, SkillSequence, Waypoint
+from skills.library.holding import held_position, held_waypoint
+from skills.motion import CartesianPath, SkillSequence
 
 BLADE_PITCH_RAD = 0.05  # front edge down, so the edge rides on the pan
 BLADE_PRESS_M = 0.003
@@ -33,14 +34,6 @@ _PAN = SkillParam("pan", "object", "the pan the food lies in (a pan part)")
 
 def _blade_pose(centre_world: np.ndarray, pitch_rad: float = BLADE_PITCH_RAD) -> np.ndarray:
     return transform(centre_world, pin.rpy.rpyToMatrix(0.0, pitch_rad, 0.0))
-
-
-def _waypoint(world, tool: str, blade_pose_world: np.ndarray, duration_s: float) -> Waypoint:
-    return Waypoint(tool_pose_for(blade_pose_world, world.knowledge.transforms_object_to_tool[tool]), duration_s)
-
-
-def _blade_now(world, tool: str, tool_now: pin.SE3) -> np.ndarray:
-    return (tool_now.homogeneous @ world.knowledge.transforms_object_to_tool[tool])[:3, 3]
 
 
 def _pan_centre(world, params) -> np.ndarray:
@@ -72,9 +65,9 @@ def make_scoop(world, params: Mapping[str, Any], theta: np.ndarray | None):
     start, end = np.array([start_x, y_world, height]), np.array([end_x, y_world, height])
 
     def plan(_: pin.SE3):
-        return [_waypoint(world, tool, _blade_pose(start + [0, 0, 0.03]), 1.0),
-                _waypoint(world, tool, _blade_pose(start), 0.5),
-                _waypoint(world, tool, _blade_pose(end), 1.2)]
+        return [held_waypoint(world, tool, _blade_pose(start + [0, 0, 0.03]), 1.0),
+                held_waypoint(world, tool, _blade_pose(start), 0.5),
+                held_waypoint(world, tool, _blade_pose(end), 1.2)]
     return CartesianPath(params["name"], world.arms[params["hand"]], plan, world.control_period_s)
 
 
@@ -85,10 +78,10 @@ def make_lift(world, params: Mapping[str, Any], theta: np.ndarray | None):
     tool = params["tool"]
 
     def plan(tool_now: pin.SE3):
-        centre = _blade_now(world, tool, tool_now)
-        return [_waypoint(world, tool, _blade_pose(centre + [-0.005, 0, 0.01], -0.1), 0.5),
-                _waypoint(world, tool, _blade_pose(centre + [-0.01, 0, height_m], -0.1), 1.0),
-                _waypoint(world, tool, _blade_pose(centre + [-0.01, params["carry_y_m"], height_m], -0.1), 0.8)]
+        centre = held_position(world, tool, tool_now)
+        return [held_waypoint(world, tool, _blade_pose(centre + [-0.005, 0, 0.01], -0.1), 0.5),
+                held_waypoint(world, tool, _blade_pose(centre + [-0.01, 0, height_m], -0.1), 1.0),
+                held_waypoint(world, tool, _blade_pose(centre + [-0.01, params["carry_y_m"], height_m], -0.1), 0.8)]
     return CartesianPath(params["name"], world.arms[params["hand"]], plan, world.control_period_s, settle_s=0.5)
 
 
@@ -101,9 +94,9 @@ def make_tip_onto(world, params: Mapping[str, Any], theta: np.ndarray | None):
     low = place + np.array([0.0, -standoff_m, 0.03])
 
     def plan(_: pin.SE3):
-        return [_waypoint(world, tool, _blade_pose(over, -0.1), 1.5),
-                _waypoint(world, tool, _blade_pose(low, 0.0), 0.8),
-                _waypoint(world, tool, _blade_pose(low + [0.0, 0, -0.012], 0.35), 0.8)]
+        return [held_waypoint(world, tool, _blade_pose(over, -0.1), 1.5),
+                held_waypoint(world, tool, _blade_pose(low, 0.0), 0.8),
+                held_waypoint(world, tool, _blade_pose(low + [0.0, 0, -0.012], 0.35), 0.8)]
     return CartesianPath(params["name"], world.arms[params["hand"]], plan, world.control_period_s, settle_s=0.5)
 
 
@@ -113,9 +106,9 @@ def make_withdraw(world, params: Mapping[str, Any], theta: np.ndarray | None):
     tool = params["tool"]
 
     def plan(tool_now: pin.SE3):
-        centre = _blade_now(world, tool, tool_now)
-        return [_waypoint(world, tool, _blade_pose(centre + [-distance_m, 0, 0.0], 0.1), 0.8),
-                _waypoint(world, tool, _blade_pose(centre + [-distance_m, 0, 0.06], 0.0), 0.6)]
+        centre = held_position(world, tool, tool_now)
+        return [held_waypoint(world, tool, _blade_pose(centre + [-distance_m, 0, 0.0], 0.1), 0.8),
+                held_waypoint(world, tool, _blade_pose(centre + [-distance_m, 0, 0.06], 0.0), 0.6)]
     return CartesianPath(params["name"], world.arms[params["hand"]], plan, world.control_period_s)
 
 
@@ -125,19 +118,17 @@ def make_shake(world, params: Mapping[str, Any], theta: np.ndarray | None):
     pan jerks, so food the blade pushed ahead slides back towards the middle."""
     period, tool, pan = world.control_period_s, params["tool"], params["pan"]
     centre = _pan_centre(world, params)
-    pan_to_tool = world.knowledge.transforms_object_to_tool[pan]
 
     def clear(tool_now: pin.SE3):
-        blade = _blade_now(world, tool, tool_now)
-        return [_waypoint(world, tool, _blade_pose(blade + [-0.03, 0, 0.05]), 0.5),
-                _waypoint(world, tool, _blade_pose(centre + [-0.07, 0, 0.08]), 0.6)]
+        blade = held_position(world, tool, tool_now)
+        return [held_waypoint(world, tool, _blade_pose(blade + [-0.03, 0, 0.05]), 0.5),
+                held_waypoint(world, tool, _blade_pose(centre + [-0.07, 0, 0.08]), 0.6)]
 
     def shake(_: pin.SE3):
         out = transform(centre + [params["amplitude_m"], 0, 0.001])
         waypoints = []
         for _ in range(3):
-            waypoints += [Waypoint(tool_pose_for(out, pan_to_tool), 0.12),
-                          Waypoint(tool_pose_for(transform(centre), pan_to_tool), 0.7)]
+            waypoints += [held_waypoint(world, pan, out, 0.12), held_waypoint(world, pan, transform(centre), 0.7)]
         return waypoints
     return SkillSequence(params["name"], [
         CartesianPath("clear_spatula", world.arms[params["hand"]], clear, period),
