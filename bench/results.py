@@ -93,8 +93,9 @@ def main() -> None:
         states = pool.map(folder_table.insert_once, table_jobs)
         folder_runs = pool.map(folder_trial, [(i, t, args.perception) for i in range(args.folders)
                                               for t in range(args.trials_per_folder)])
-        egg = {mode: pool.map(run_trial, [TrialJob(str(EGG_TASK), seed, mode == "recovery", "runs/results/egg",
-                                                   args.perception)
+        egg = {mode: pool.map(run_trial, [TrialJob(str(EGG_TASK), seed, recovery=mode == "recovery",
+                                                   out_dir="runs/results/egg", perception=args.perception,
+                                                   open_loop=mode == "open loop")
                                           for seed in range(args.egg_seeds)])
                for mode in ("open loop", "recovery")}
     width = len(folder_table.ANGLES_DEG)
@@ -170,7 +171,7 @@ def markdown(rows: dict, exp1: dict, exp2: dict, args, figures: dict) -> str:
         "did not share):", "", *([f"- {line}" for line in exp1["failures"]] or ["- none"]), "",
         "## Experiment 2: serve the egg (Op.5, 4, 3, 6)", "",
         "| | paper | here |", "|---|---|---|",
-        f"| open loop (`--no-recovery`), success | 4/14 (29 %) | {open_loop['success_rate']:.0%} "
+        f"| open loop (`--open-loop`), success | 4/14 (29 %) | {open_loop['success_rate']:.0%} "
         f"of {open_loop['trials']} |",
         f"| with recovery, success | 6/10 (60 %) | {recovery['success_rate']:.0%} of {recovery['trials']} |",
         f"| with recovery, egg not dropped | 9/10 (90 %) | {recovery['not_dropped_rate']:.0%} |",
@@ -185,8 +186,9 @@ def markdown(rows: dict, exp1: dict, exp2: dict, args, figures: dict) -> str:
         "is held (a lumped hinge), so each folder keeps its s-window from trial to trial; the "
         "paper's folders changed shape between trials (its Folder 1 at −9°). Θ0 = −6° lies inside "
         "or just below most windows, so Alg. 2 rarely needs more than two motions.",
-        "- Experiment 2, open loop: one attempt per operation, and a check that fails ends the run; "
-        "the paper's baseline ran without the camera at all. Scoops fail for physical reasons: a "
+        "- Experiment 2, open loop: as the paper's baseline, every operation runs once whatever the "
+        "camera sees; the checks look and are logged (the estimator's rows above) but decide nothing, "
+        "so the tree vouches for no open-loop run (its outcome is `unverified`). Scoops fail for physical reasons: a "
         "blade that grips the egg better than the pan holds it pushes the egg ahead instead of "
         "getting under it.",
         "- Experiment 2, with recovery: the scoop's aim is corrected along both axes from δ and the "

@@ -184,7 +184,7 @@ class HierarchyCheck(py_trees.behaviour.Behaviour):
                 f", |δ| = {observation.delta_norm_m * 1e3:.0f} ± {observation.delta_bound_m * 1e3:.0f} mm"
             assert observation.relation is not None  # a relation whenever the camera could tell
             self.feedback_message = f"S = {observation.relation.value}{delta_text} (want {want})"
-        return Status.SUCCESS if met else Status.FAILURE
+        return _decided(self.context, met, self)
 
     def _record(self, observation, region_a: str, region_b: str, met: bool, looking_again: bool) -> None:
         check, result = self.step.template.check, observation.result
@@ -242,4 +242,13 @@ class AccompanyCheck(py_trees.behaviour.Behaviour):
             "goal_met": met, "moved_a_m": moved_m, "frame": None, "regions": self.context.eye.mode})
         self.feedback_message = (f"{region_a} moved {moved_m * 1e3:.0f} mm, {region_b} lagged "
                                  f"{lag_m * 1e3:.0f} mm" + (" (moved with it)" if met else ""))
-        return Status.SUCCESS if met else Status.FAILURE
+        return _decided(self.context, met, self)
+
+
+def _decided(context: RunContext, met: bool, check: py_trees.behaviour.Behaviour) -> Status:
+    """A check's status: SUCCESS when its goal is met — or always in an open-loop run, where
+    what the camera saw is logged but not acted on (the feedback says so)."""
+    if context.open_loop:
+        check.feedback_message += " — open loop: not acted on"
+        return Status.SUCCESS
+    return Status.SUCCESS if met else Status.FAILURE

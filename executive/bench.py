@@ -39,6 +39,7 @@ class BenchOptions:
     seed: int = 0
     workers: int = 1
     recovery: bool = True
+    open_loop: bool = False  # the checks look but do not decide (executive.runner.RunOptions)
     out_dir: Path = Path("runs/bench")
     perception: str | None = None  # overrides the task's: oracle or tracked
     keep_logs: bool = False  # each trial's log and check pictures in out_dir/seed<N>/
@@ -50,7 +51,7 @@ class BenchOptions:
 class TrialJob:
     """One trial, as sent to a worker. perception: None keeps the task's; fixed_draws: some of the
     scene's draws by name instead of drawing them from the seed; keep_logs: keep its log and
-    pictures in out_dir/seed<N>/."""
+    pictures in out_dir/seed<N>/; open_loop: the checks look but do not decide."""
 
     task_path: str
     seed: int
@@ -59,6 +60,7 @@ class TrialJob:
     perception: str | None = None
     keep_logs: bool = False
     fixed_draws: dict | None = None
+    open_loop: bool = False
 
 
 def run_trial(job: TrialJob) -> dict:
@@ -70,6 +72,7 @@ def run_trial(job: TrialJob) -> dict:
         if job.perception:
             task = replace(task, perception=job.perception)
         result = run_task(task, RunOptions(seed=seed, out_dir=Path(job.out_dir) / f"seed{seed}", recovery=job.recovery,
+                                           open_loop=job.open_loop,
                                            save_frames=job.keep_logs, log_ticks=job.keep_logs,
                                            fixed_draws=job.fixed_draws))
     except Exception as error:  # a crash is a failed trial with its reason, not a lost one
@@ -139,8 +142,9 @@ def run_bench(task_path: Path, options: BenchOptions) -> dict:
     perception = options.perception or task.perception
     out_dir = Path(options.out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    jobs = [TrialJob(str(task_path.resolve()), options.seed + index, options.recovery, str(out_dir.resolve()),
-                     options.perception, options.keep_logs) for index in range(options.trials)]
+    jobs = [TrialJob(str(task_path.resolve()), options.seed + index, recovery=options.recovery,
+                     out_dir=str(out_dir.resolve()), perception=options.perception, keep_logs=options.keep_logs,
+                     open_loop=options.open_loop) for index in range(options.trials)]
     records: list[dict] = []
     interrupted = None
     with (out_dir / "trials.jsonl").open("w", encoding="utf-8") as log, \
@@ -156,8 +160,8 @@ def run_bench(task_path: Path, options: BenchOptions) -> dict:
         except KeyboardInterrupt as stop:
             interrupted = int(getattr(stop, "signum", None) or signal.SIGINT)
     records.sort(key=lambda r: r["seed"])
-    summary = summarise(records, task.name, options.recovery)
-    summary.update(perception=perception, backend=options.backend, requested=options.trials,
+    summary = summarise(records, task.name, options.recovery and not options.open_loop)
+    summary.update(open_loop=options.open_loop, perception=perception, backend=options.backend, requested=options.trials,
                    finished=len(records), interrupted=interrupted)
     tree: list[dict] = next((r["tree"] for r in records if r.get("tree")), [])
     (out_dir / "bench.json").write_text(json.dumps({"summary": summary, "tree": tree}, indent=1), encoding="utf-8")

@@ -55,7 +55,7 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--seed", type=int, default=0, help="picks the scene's parameters (default 0)")
     run.add_argument("--gui", action="store_true", help="open the PyBullet window")
     run.add_argument("--out", type=Path, default=None, help="output folder (default runs/<task>-seed<N>)")
-    run.add_argument("--no-recovery", action="store_true", help="one attempt per operation (open loop)")
+    _loop_arguments(run)
     run.add_argument("--world", default="pybullet", metavar="NAME",
                      help="the world backend (contact_executive.worlds entry points; default pybullet)")
     run.add_argument("--perception", choices=("tracked", "oracle"), default=None,
@@ -84,7 +84,7 @@ def _parser() -> argparse.ArgumentParser:
     bench.add_argument("--trials", type=int, required=True)
     bench.add_argument("--seed", type=int, default=0, help="first seed; trials use seed, seed+1, ...")
     bench.add_argument("--workers", type=int, default=1, help="worker processes, each its own simulator")
-    bench.add_argument("--no-recovery", action="store_true", help="one attempt per operation (open loop)")
+    _loop_arguments(bench)
     bench.add_argument("--out", type=Path, default=None, help="output folder (default runs/bench-<task>)")
     bench.add_argument("--perception", choices=("tracked", "oracle"), default=None,
                        help="regions tracked from frames, or rendered alone (default: the task's, else tracked)")
@@ -238,6 +238,15 @@ def _report(args: argparse.Namespace) -> int:
     return EXIT_SUCCESS
 
 
+def _loop_arguments(command: argparse.ArgumentParser) -> None:
+    loop = command.add_mutually_exclusive_group()
+    loop.add_argument("--no-recovery", action="store_true",
+                      help="one attempt per operation, each checked: a miss ends the run")
+    loop.add_argument("--open-loop", action="store_true",
+                      help="every operation once, the checks logged but not acted on (the paper's baseline); "
+                           "the outcome is 'unverified', never success")
+
+
 def _raise_stop(signum: int, _frame) -> None:
     from executive.runner import StopSignal
     raise StopSignal(signum)
@@ -254,7 +263,8 @@ def _run(args: argparse.Namespace) -> int:
     out = args.out or Path("runs") / f"{task.name}-seed{args.seed}"
     with _quiet_native_output():
         result = run_task(task, RunOptions(seed=args.seed, out_dir=out, gui=args.gui,
-                                           recovery=not args.no_recovery, world=args.world))
+                                           recovery=not args.no_recovery, open_loop=args.open_loop,
+                                           world=args.world))
     attempts = {record["step"]: record["attempt"] for record in result.attempts}
     print(f"{task.name}: tree {result.status} after {result.ticks} ticks, "
           f"{result.time_s:.1f} s simulated ({result.reason})")
@@ -281,9 +291,10 @@ def _bench(args: argparse.Namespace) -> int:
         print(f"{args.task}:1:1: --address is for --backend ray", file=sys.stderr)
         return EXIT_BAD_INPUT
     signal.signal(signal.SIGTERM, _raise_stop)
-    mode = "open-loop" if args.no_recovery else "recovery"
+    mode = "open-loop" if args.open_loop else "no-recovery" if args.no_recovery else "recovery"
     out = args.out or Path("runs") / f"bench-{args.task.stem}-{mode}"
     options = BenchOptions(trials=args.trials, seed=args.seed, workers=args.workers, recovery=not args.no_recovery,
+                           open_loop=args.open_loop,
                            out_dir=out, perception=args.perception, keep_logs=args.keep_logs,
                            backend=args.backend, address=args.address)
     try:

@@ -11,12 +11,15 @@ from skills.world import World
 @dataclass
 class RunContext:
     """world: the built scene (skills.world.World: arms, skills, clock); eye: the executive's camera; recovery: whether
-    retries and recovery skills are allowed (False: the paper's open-loop baseline, one attempt
-    per operation); events: what happened this tick, for the log (checks, attempts)."""
+    retries and recovery skills are allowed (False: one attempt per operation, each checked);
+    open_loop: the checks look and log what they see but do not decide — every operation runs
+    once, as in the paper's baseline without the visual function (implies no recovery); events:
+    what happened this tick, for the log (checks, attempts)."""
 
     world: World
     eye: Eye
     recovery: bool = True
+    open_loop: bool = False
     events: list[dict] = field(default_factory=list)
 
     def now_s(self) -> float:

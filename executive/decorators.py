@@ -8,7 +8,8 @@ record of attempts on the step's blackboard (restarted by an enclosing group, it
 and ε it had learnt, and the record). Each tick the child runs (recovery, skill, check); ``update`` then looks at it:
 
 * RUNNING: RUNNING.
-* SUCCESS: the check saw the goal; the attempt is recorded and the loop SUCCEEDS.
+* SUCCESS: the check saw the goal (or, open loop, looked without deciding); the attempt is
+  recorded and the loop SUCCEEDS.
 * FAILURE: the attempt is recorded with the S and δ the check wrote (none if the skill itself
   failed), or why the camera could not tell. Out of attempts or of time: the loop FAILS.
   Otherwise Θ (and ε) are updated — unless the camera could not tell, which teaches nothing —
@@ -77,7 +78,8 @@ class PolicyLoop(py_trees.decorators.Decorator):
                   "time_s": self.context.now_s()}
         if status is Status.SUCCESS:
             self._learnt = (bb.theta, bb.epsilon)
-            return self._end(record, "goal reached", Status.SUCCESS)
+            return self._end(record, "carried on (open loop)" if self.context.open_loop else "goal reached",
+                             Status.SUCCESS)
         # A miss updates Θ even when the loop gives up: a group that restarts it goes on from there.
         # One the camera could not tell teaches nothing: Θ and ε stay for the next attempt.
         theta, epsilon = (bb.theta, bb.epsilon) if bb.cannot_tell else self._update(bb.theta, bb.epsilon)

@@ -90,7 +90,8 @@ def render(path: Path, tick: int | None = None) -> str:
     if timeline.ticks and not 1 <= tick <= last:
         raise LogError(f"{path}: tick {tick} is not in the log (ticks 1 to {last})")
     lines = [f"task {header['task']} ({header['task_file']}), scene {header['scene']}, seed {header['seed']}, "
-             f"recovery {'on' if header['recovery'] else 'off'}, regions: {header['regions']}"]
+             f"recovery {'on' if header['recovery'] else 'off'}"
+             f"{', open loop (checks not acted on)' if header.get('open_loop') else ''}, regions: {header['regions']}"]
     if timeline.warning:
         lines.append(f"warning: {timeline.warning}")
     statuses = {node["id"]: (state.status, state.message) for node in timeline.nodes

@@ -123,7 +123,8 @@ def write_report(bench_dir: Path, out: Path | None = None) -> Path:
     title = f"bench of {summary.get('task', bench_dir.name)}"
     body = [f"<h1>{escape(title)}</h1>",
             f"<p>{trials} trials, seeds {records[0]['seed']}–{records[-1]['seed']}; recovery "
-            f"{'on' if summary.get('recovery', True) else 'off'}; "
+            f"{'on' if summary.get('recovery', True) else 'off'}"
+            f"{' (open loop: checks logged, not acted on)' if summary.get('open_loop') else ''}; "
             f"regions {escape(str(summary.get('perception', '?')))}</p>"
             if records else "<p>no trials</p>",
             "<h2>Success: the world's ground truth beside the tree's verdict</h2>",

@@ -45,7 +45,8 @@ class StopSignal(KeyboardInterrupt):
 @dataclass(frozen=True)
 class RunOptions:
     """seed: picks the scene's parameters; out_dir: where the log and frames go; gui: open the
-    PyBullet window; recovery: False gives one attempt per operation (the open-loop baseline);
+    PyBullet window; recovery: False gives one attempt per operation, each checked; open_loop:
+    the checks look but do not decide, every operation runs once (the paper's baseline);
     save_frames: write a picture of every check; log_ticks: write a line per tick (the outcome
     line is always written); fixed_draws: some of the scene's draws by name, instead of drawn
     from the seed (one folder, many trials); world: the world backend (executive.worlds)."""
@@ -54,6 +55,7 @@ class RunOptions:
     out_dir: Path = Path("runs/run")
     gui: bool = False
     recovery: bool = True
+    open_loop: bool = False
     save_frames: bool = True
     log_ticks: bool = True
     fixed_draws: dict | None = None
@@ -63,7 +65,8 @@ class RunOptions:
 @dataclass(frozen=True)
 class RunResult:
     """status: success, failure, tick_limit, fault, interrupted or error (an exception inside the
-    run, its message the reason). success_ground_truth: the
+    run, its message the reason), or unverified (an open-loop run that ran every operation: its
+    checks looked but did not decide, so the tree vouches for nothing). success_ground_truth: the
     task's own ground-truth predicate at the end. checks: every check (with the true relation,
     labelled ground truth); attempts: every policy-loop attempt. tree: the nodes as the log's
     header lists them; coverage: each node id's [ran, succeeded, failed] over the run."""
@@ -110,13 +113,14 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
     status, reason, tick, signum = "interrupted", "", 0, None
     completed = 0  # ticks whose tree tick is done and logged
     try:
-        context = RunContext(world=world, eye=_eye(task, world, frames_dir, options.seed), recovery=options.recovery)
+        context = RunContext(world=world, eye=_eye(task, world, frames_dir, options.seed), recovery=options.recovery and not options.open_loop,
+                             open_loop=options.open_loop)
         perception_ticks = max(1, round(PERCEPTION_PERIOD_S / world.control_period_s))
         root = build_tree(task, context)
         nodes, ids = structure(root)
         log.write({"type": "header", "format": LOG_FORMAT, "task": task.name, "task_file": task.source.path,
                    "scene": task.scene, "scene_file": str(scene.path), "world": options.world,
-                   "seed": options.seed, "recovery": options.recovery,
+                   "seed": options.seed, "recovery": context.recovery, "open_loop": options.open_loop,
                    "perception": task.perception, "regions": context.eye.mode,
                    "control_period_s": world.control_period_s, "versions": versions(),
                    "draws": {name: np.asarray(value).tolist() for name, value in draws.items()},
@@ -155,7 +159,7 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
                            "events": context.events, "frames": frames})
             completed = tick
             if root.status in (Status.SUCCESS, Status.FAILURE):
-                status = "success" if root.status is Status.SUCCESS else "failure"
+                status = "failure" if root.status is Status.FAILURE else "unverified" if options.open_loop else "success"
                 reason = _last_message(root)
                 break
             world.step_control()

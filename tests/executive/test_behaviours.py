@@ -160,3 +160,16 @@ def test_an_aligned_reading_within_its_bound_of_delta0_is_a_miss():
     first_attempt(step)
     assert tick_check(check, scene) == [Status.FAILURE]
     assert check.blackboard.delta_bound_m == 0.008 and "15 ± 8 mm" in check.feedback_message
+
+
+def test_an_open_loop_check_logs_a_miss_and_does_not_act_on_it():
+    step, scene = bound_scoop_step(), ClockedWorld()
+    eye = ScriptedEye([seen(Relation.INDEPENDENT, 0.09, 0.004)])
+    context = RunContext(world=scene, eye=eye, recovery=False, open_loop=True)
+    check = HierarchyCheck("check", step, context)
+    first_attempt(step)
+    assert tick_check(check, scene) == [Status.SUCCESS]
+    (look,) = [event for event in context.events if event["event"] == "check"]
+    assert look["relation"] == "independent" and look["goal_met"] is False
+    assert check.blackboard.relation is Relation.INDEPENDENT
+    assert check.feedback_message.endswith("open loop: not acted on")

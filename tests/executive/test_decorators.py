@@ -116,13 +116,22 @@ def test_loop_fails_on_simulated_time_not_wall_time():
     assert len(loop.attempts) == 3  # 2 ticks of 2 s per attempt: at 12 s the third ends it
 
 
-def test_open_loop_baseline_makes_one_attempt():
+def test_without_recovery_a_loop_makes_one_attempt():
     step = make_step("scoop", max_attempts=5)
     context = RunContext(world=FakeWorld(), eye=None, recovery=False)
     script = [(Relation.INDEPENDENT, [0.05], Status.FAILURE)] * 5
     loop = PolicyLoop("loop", ScriptedAttempt(step, script), step, context, "alg1")
     assert tick_until_done(loop, context)[-1] is Status.FAILURE
     assert len(loop.attempts) == 1
+
+
+def test_an_open_loop_attempt_is_carried_on_not_reached():
+    step = make_step("scoop", max_attempts=5)
+    context = RunContext(world=FakeWorld(), eye=None, recovery=False, open_loop=True)
+    loop = PolicyLoop("loop", ScriptedAttempt(step, [(Relation.INDEPENDENT, [0.05], Status.SUCCESS)]), step,
+                      context, "alg1")
+    assert tick_until_done(loop, context)[-1] is Status.SUCCESS
+    assert [a["outcome"] for a in loop.attempts] == ["carried on (open loop)"]
 
 
 def test_a_failed_skill_repeats_with_the_same_theta():

@@ -17,7 +17,9 @@ steps:
           skill: scoop        # Θ: the blade's aim short of the egg's nominal place [m], along x and y
           recovery: shake_pan # before every retry: the egg slides back towards the centre
           delta: {plane_z_m: 0.004, components: [x, y]}
-          params: {theta0: [0.0, 0.0], eta: 1.0, delta0_m: 0.02, max_attempts: 5}
+          # δ0: every lift kept the egg scooped within 28 mm of the blade's centre, 75 of 75
+          # (python bench/scoop_tolerance.py); the check wants |δ| + its bound below 27 mm
+          params: {theta0: [0.0, 0.0], eta: 1.0, delta0_m: 0.027, max_attempts: 5}
         - op: lift            # Op.4: the egg moves with the spatula
           id: lift
           bind: {A: spatula.blade, B: egg, C: pan}
