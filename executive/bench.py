@@ -161,8 +161,8 @@ def run_bench(task_path: Path, options: BenchOptions) -> dict:
             interrupted = int(getattr(stop, "signum", None) or signal.SIGINT)
     records.sort(key=lambda r: r["seed"])
     summary = summarise(records, task.name, options.recovery and not options.open_loop)
-    summary.update(open_loop=options.open_loop, perception=perception, backend=options.backend, requested=options.trials,
-                   finished=len(records), interrupted=interrupted)
+    summary.update(open_loop=options.open_loop, perception=perception, backend=options.backend,
+                   requested=options.trials, finished=len(records), interrupted=interrupted)
     tree: list[dict] = next((r["tree"] for r in records if r.get("tree")), [])
     (out_dir / "bench.json").write_text(json.dumps({"summary": summary, "tree": tree}, indent=1), encoding="utf-8")
     return summary

@@ -113,8 +113,8 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
     status, reason, tick, signum = "interrupted", "", 0, None
     completed = 0  # ticks whose tree tick is done and logged
     try:
-        context = RunContext(world=world, eye=_eye(task, world, frames_dir, options.seed), recovery=options.recovery and not options.open_loop,
-                             open_loop=options.open_loop)
+        context = RunContext(world=world, eye=_eye(task, world, frames_dir, options.seed),
+                             recovery=options.recovery and not options.open_loop, open_loop=options.open_loop)
         perception_ticks = max(1, round(PERCEPTION_PERIOD_S / world.control_period_s))
         root = build_tree(task, context)
         nodes, ids = structure(root)
@@ -159,7 +159,8 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
                            "events": context.events, "frames": frames})
             completed = tick
             if root.status in (Status.SUCCESS, Status.FAILURE):
-                status = "failure" if root.status is Status.FAILURE else "unverified" if options.open_loop else "success"
+                status = ("failure" if root.status is Status.FAILURE
+                          else "unverified" if options.open_loop else "success")
                 reason = _last_message(root)
                 break
             world.step_control()
