@@ -14,24 +14,16 @@ from __future__ import annotations
 
 import numpy as np
 import py_trees
-from py_trees.common import Access, Status
+from py_trees.common import Status
 
+from executive.board import step_blackboard
 from executive.context import RunContext
 from executive.policy import accompanied, goal_met
-from executive.specs import StepSpec
+from executive.specs import ConditionSpec, StepSpec
 from skills.skill import Skill, SkillStatus
 
 _SKILL_STATUS = {SkillStatus.RUNNING: Status.RUNNING, SkillStatus.SUCCEEDED: Status.SUCCESS,
                  SkillStatus.FAILED: Status.FAILURE}
-
-
-def step_blackboard(behaviour: py_trees.behaviour.Behaviour, step: StepSpec, reads=(), writes=()):
-    client = behaviour.attach_blackboard_client(name=behaviour.name, namespace=f"/{step.id}")
-    for key in reads:
-        client.register_key(key, access=Access.READ)
-    for key in writes:
-        client.register_key(key, access=Access.WRITE)
-    return client
 
 
 def theta_argument(theta: np.ndarray):
@@ -39,7 +31,7 @@ def theta_argument(theta: np.ndarray):
     return float(theta[0]) if theta.size == 1 else theta.copy()
 
 
-def _pair_ports(step: StepSpec) -> dict[str, str]:
+def _pair_ports(step: StepSpec | ConditionSpec) -> dict[str, str]:
     """The step and the two regions its check looks at (roles A, B of the template's pair)."""
     region_a, region_b = (step.bindings[role] for role in step.template.check.pair)
     return {"step": step.id, "A": region_a, "B": region_b}
@@ -53,7 +45,7 @@ class SkillAction(py_trees.behaviour.Behaviour):
         super().__init__(name)
         self.step, self.context, self.skill_name = step, context, skill_name
         self.takes_theta = takes_theta
-        self.blackboard = step_blackboard(self, step, reads=("theta",))
+        self.blackboard = step_blackboard(self, step.id, reads=("theta",))
         self.skill: Skill | None = None
 
     @property
@@ -85,7 +77,7 @@ class RecoveryAction(SkillAction):
 
     def __init__(self, name: str, step: StepSpec, context: RunContext) -> None:
         super().__init__(name, step, context, step.recovery or "", takes_theta=False)
-        self.attempt_board = step_blackboard(self, step, reads=("attempt",))
+        self.attempt_board = step_blackboard(self, step.id, reads=("attempt",))
         self._skip = True
 
     def initialise(self) -> None:
@@ -106,7 +98,7 @@ class Look(py_trees.behaviour.Behaviour):
     def __init__(self, name: str, step: StepSpec, context: RunContext) -> None:
         super().__init__(name)
         self.step, self.context = step, context
-        self.blackboard = step_blackboard(self, step, writes=("look_before",))
+        self.blackboard = step_blackboard(self, step.id, writes=("look_before",))
 
     @property
     def ports(self) -> dict[str, str]:
@@ -135,10 +127,10 @@ class HierarchyCheck(py_trees.behaviour.Behaviour):
     LOOKS = 3
     LOOK_AGAIN_S = 0.2
 
-    def __init__(self, name: str, step: StepSpec, context: RunContext) -> None:
+    def __init__(self, name: str, step: StepSpec | ConditionSpec, context: RunContext) -> None:
         super().__init__(name)
         self.step, self.context = step, context
-        self.blackboard = step_blackboard(self, step, reads=("attempt",),
+        self.blackboard = step_blackboard(self, step.id, reads=("attempt",),
                                           writes=("relation", "delta_m", "delta_norm_m", "delta_bound_m",
                                                   "cannot_tell"))
         self._looks = 0
@@ -161,7 +153,7 @@ class HierarchyCheck(py_trees.behaviour.Behaviour):
         region_a, region_b = (self.step.bindings[role] for role in check.pair)
         self._looks += 1
         look = f" look {self._looks}" if self._looks > 1 else ""
-        label = f"{self.step.id} #{self.blackboard.attempt}{look}: {region_a} vs {region_b}"
+        label = f"{self.step.id} #{self.attempt}{look}: {region_a} vs {region_b}"
         observation = self.context.eye.check_pair(region_a, region_b, self.step.delta, label)
         met = goal_met(check.goal, observation.relation, check.expect, observation.delta_norm_m,
                        self.step.params["delta0_m"], observation.delta_bound_m)
@@ -184,6 +176,14 @@ class HierarchyCheck(py_trees.behaviour.Behaviour):
                 f", |δ| = {observation.delta_norm_m * 1e3:.0f} ± {observation.delta_bound_m * 1e3:.0f} mm"
             assert observation.relation is not None  # a relation whenever the camera could tell
             self.feedback_message = f"S = {observation.relation.value}{delta_text} (want {want})"
+        return self._decided(met)
+
+    @property
+    def attempt(self) -> int:
+        """The policy loop's attempt this check judges."""
+        return int(self.blackboard.attempt)
+
+    def _decided(self, met: bool) -> Status:
         return _decided(self.context, met, self)
 
     def _record(self, observation, region_a: str, region_b: str, met: bool, looking_again: bool) -> None:
@@ -192,7 +192,7 @@ class HierarchyCheck(py_trees.behaviour.Behaviour):
             "overlap_px": result.overlap_px, "votes_a_px": result.votes_a_px, "votes_b_px": result.votes_b_px,
             "ignored_px": result.ignored_px, "conclusive": result.conclusive}
         self.context.events.append({
-            "event": "check", "step": self.step.id, "attempt": self.blackboard.attempt, "look": self._looks,
+            "event": "check", "step": self.step.id, "attempt": self.attempt, "look": self._looks,
             "pair": [region_a, region_b],
             "relation": "cannot_tell" if observation.relation is None else observation.relation.value,
             "cannot_tell": observation.cannot_tell, "looking_again": looking_again,
@@ -200,6 +200,23 @@ class HierarchyCheck(py_trees.behaviour.Behaviour):
             "delta_m": observation.delta_m.tolist(), "delta_bound_m": observation.delta_bound_m,
             "goal_met": met, "evidence": evidence, "frame": observation.frame_path,
             "regions": self.context.eye.mode})
+
+
+class Condition(HierarchyCheck):
+    """A ``check:`` item: the operation's check on its own, with no skill or policy loop around
+    it — SUCCESS when the camera shows the goal now, FAILURE when it does not or cannot tell
+    (after the same looks again). In an open-loop run it is logged and counts as not met: the
+    blind robot does every action."""
+
+    @property
+    def attempt(self) -> int:
+        return 1
+
+    def _decided(self, met: bool) -> Status:
+        if self.context.open_loop:
+            self.feedback_message += " — open loop: counted as not met"
+            return Status.FAILURE
+        return Status.SUCCESS if met else Status.FAILURE
 
 
 class AccompanyCheck(py_trees.behaviour.Behaviour):
@@ -214,7 +231,7 @@ class AccompanyCheck(py_trees.behaviour.Behaviour):
     def __init__(self, name: str, step: StepSpec, context: RunContext) -> None:
         super().__init__(name)
         self.step, self.context = step, context
-        self.blackboard = step_blackboard(self, step, reads=("attempt", "look_before"),
+        self.blackboard = step_blackboard(self, step.id, reads=("attempt", "look_before"),
                                           writes=("relation", "delta_m", "delta_norm_m", "cannot_tell"))
 
     @property

@@ -36,12 +36,15 @@ _RECORD = struct.Struct("<6sHB")
 # Our node types as BT.CPP node types: (element/ID, category, built into BT.CPP).
 NODE_MODELS: dict[str, tuple[str, str, bool]] = {
     "Sequence": ("Sequence", "Control", True),
+    "Selector": ("Fallback", "Control", True),
+    "Parallel": ("Parallel", "Control", True),
     "GroupRetry": ("RetryUntilSuccessful", "Decorator", True),
     "PolicyLoop": ("PolicyLoop", "Decorator", False),
     "SkillAction": ("SkillAction", "Action", False),
     "RecoveryAction": ("RecoveryAction", "Action", False),
     "Look": ("Look", "Action", False),
     "HierarchyCheck": ("HierarchyCheck", "Condition", False),
+    "Condition": ("HierarchyCondition", "Condition", False),
     "AccompanyCheck": ("AccompanyCheck", "Condition", False),
 }
 
@@ -76,7 +79,7 @@ def tree_xml(nodes: list[dict], tree_id: str) -> str:
     tree = ElementTree.SubElement(root, "BehaviorTree", ID=tree_id, _fullpath="")
     parents = {node["parent"] for node in nodes}
     elements: dict[str, ElementTree.Element] = {}
-    models: dict[str, tuple[str, set[str]]] = {}
+    models: dict[str, tuple[str, set[str], set[str]]] = {}
     for uid, node in enumerate(nodes, 1):
         element_id, category, builtin = _model(node["type"], node["id"] in parents)
         ports = {name: str(value) for name, value in node.get("ports", {}).items()}
@@ -84,12 +87,16 @@ def tree_xml(nodes: list[dict], tree_id: str) -> str:
         elements[node["id"]] = ElementTree.SubElement(parent, element_id,
                                                       {"name": node["name"], "_uid": str(uid), **ports})
         if not builtin:
-            models.setdefault(element_id, (category, set()))[1].update(ports)
+            _, inputs, outputs = models.setdefault(element_id, (category, set(), set()))
+            outputs.update(node.get("outputs", []))
+            inputs.update(port for port in ports if port not in outputs)
     model = ElementTree.SubElement(root, "TreeNodesModel")
-    for element_id, (category, port_names) in sorted(models.items()):
+    for element_id, (category, inputs, outputs) in sorted(models.items()):
         declared = ElementTree.SubElement(model, category, ID=element_id)
-        for port in sorted(port_names):
+        for port in sorted(inputs - outputs):
             ElementTree.SubElement(declared, "input_port", name=port)
+        for port in sorted(outputs):
+            ElementTree.SubElement(declared, "output_port", name=port)
     ElementTree.indent(root)
     return ElementTree.tostring(root, encoding="unicode", xml_declaration=False)
 

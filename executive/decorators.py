@@ -23,42 +23,55 @@ import numpy as np
 import py_trees
 from py_trees.common import Status
 
-from executive.behaviours import step_blackboard
+from executive.board import step_blackboard
 from executive.context import RunContext
-from executive.policy import alg1_update, alg2_update
 from executive.specs import GroupSpec, StepSpec
 
 
 class PolicyLoop(py_trees.decorators.Decorator):
-    """Alg. 1 (``algorithm='alg1'``) or Alg. 2 (``'alg2'``) around a step's attempt."""
+    """The step's policy rule (its template's: Alg. 1, Alg. 2, or a registered one,
+    executive.policy.PolicyRule) around its attempt."""
 
     def __init__(self, name: str, child: py_trees.behaviour.Behaviour, step: StepSpec,
-                 context: RunContext, algorithm: str) -> None:
+                 context: RunContext) -> None:
         super().__init__(name=name, child=child)
-        if algorithm not in ("alg1", "alg2"):
-            raise ValueError(f"unknown algorithm {algorithm!r}; valid: alg1, alg2")
-        self.step, self.context, self.algorithm = step, context, algorithm
+        self.step, self.context = step, context
+        self.rule = step.template.policy
+        learnt_from = () if step.theta_from is None else tuple(
+            f"/{step.theta_from}/{key}" for key in ("theta_learnt", "epsilon_learnt"))
         self.blackboard = step_blackboard(
-            self, step, writes=("theta", "epsilon", "attempt", "relation", "delta_m", "delta_norm_m",
-                                "delta_bound_m", "cannot_tell", "attempts"))
+            self, step.id, reads=learnt_from,
+            writes=("theta", "epsilon", "attempt", "relation", "delta_m", "delta_norm_m", "delta_bound_m",
+                    "cannot_tell", "attempts", "theta_learnt", "epsilon_learnt"))
         self._started_s = 0.0
         self._learnt: tuple[np.ndarray, float] | None = None
+        # What a later step's ``theta0: {from: ...}`` starts from, even if this one never runs.
+        self.blackboard.theta_learnt = np.atleast_1d(np.asarray(step.params["theta0"], float))
+        self.blackboard.epsilon_learnt = float(step.params.get("epsilon0", 0.0))
 
     @property
     def ports(self) -> dict[str, str]:
         """What this node is given, as text: logged with the tree, exported as BT.CPP ports."""
-        return {"step": self.step.id, "algorithm": self.algorithm, "max_attempts": str(self.max_attempts)}
+        ports = {"step": self.step.id, "algorithm": self.rule.name, "max_attempts": str(self.max_attempts)}
+        if self.step.theta_from is not None:
+            ports["theta_from"] = self.step.theta_from
+        return ports
 
     @property
     def max_attempts(self) -> int:
         return int(self.step.params["max_attempts"]) if self.context.recovery else 1
 
     def initialise(self) -> None:
-        """Θ ← Θ0 and ε ← ε0 the first time; a loop restarted by an enclosing group goes on
-        from the Θ and ε it had learnt."""
+        """Θ ← Θ0 and ε ← ε0 the first time — or the Θ and ε the step named by ``theta_from``
+        learnt; a loop restarted by an enclosing group goes on from the Θ and ε it had learnt."""
         params = self.step.params
         if self._learnt is None:
-            self._learnt = (np.atleast_1d(np.asarray(params["theta0"], float)), float(params.get("epsilon0", 0.0)))
+            if self.step.theta_from is not None:
+                theta = self.blackboard.get(f"/{self.step.theta_from}/theta_learnt")
+                epsilon = self.blackboard.get(f"/{self.step.theta_from}/epsilon_learnt")
+                self._learnt = (np.array(theta, float), float(epsilon))
+            else:
+                self._learnt = (np.atleast_1d(np.asarray(params["theta0"], float)), float(params.get("epsilon0", 0.0)))
             self.blackboard.attempts = []
         self.blackboard.theta, self.blackboard.epsilon = self._learnt
         self.blackboard.attempt = 1
@@ -77,13 +90,13 @@ class PolicyLoop(py_trees.decorators.Decorator):
                   "delta_bound_m": bb.delta_bound_m, "cannot_tell": bb.cannot_tell,
                   "time_s": self.context.now_s()}
         if status is Status.SUCCESS:
-            self._learnt = (bb.theta, bb.epsilon)
+            self._publish(bb.theta, bb.epsilon)
             return self._end(record, "carried on (open loop)" if self.context.open_loop else "goal reached",
                              Status.SUCCESS)
         # A miss updates Θ even when the loop gives up: a group that restarts it goes on from there.
         # One the camera could not tell teaches nothing: Θ and ε stay for the next attempt.
         theta, epsilon = (bb.theta, bb.epsilon) if bb.cannot_tell else self._update(bb.theta, bb.epsilon)
-        self._learnt = (theta, epsilon)
+        self._publish(theta, epsilon)
         record.update(theta_next=theta.tolist(), epsilon_next=epsilon)
         if bb.attempt >= self.max_attempts:
             return self._end(record, f"no attempts left ({self.max_attempts})", Status.FAILURE)
@@ -98,12 +111,14 @@ class PolicyLoop(py_trees.decorators.Decorator):
         return Status.RUNNING
 
     def _update(self, theta: np.ndarray, epsilon: float) -> tuple[np.ndarray, float]:
-        params, bb = self.step.params, self.blackboard
+        bb = self.blackboard
         delta = None if bb.delta_m is None else np.asarray(bb.delta_m, float)
-        if self.algorithm == "alg1":
-            return alg1_update(theta, delta, params["eta"]), epsilon
-        return alg2_update(theta, epsilon, bb.relation, delta, params["eta"], params["epsilon_min"],
-                           params["eta_epsilon"], params["independent_step"])
+        return self.rule.update(theta, epsilon, bb.relation, delta, self.step.params)
+
+    def _publish(self, theta: np.ndarray, epsilon: float) -> None:
+        """Keep Θ and ε as learnt, here and on the blackboard (``theta_learnt``, ``epsilon_learnt``)."""
+        self._learnt = (theta, epsilon)
+        self.blackboard.theta_learnt, self.blackboard.epsilon_learnt = theta.copy(), epsilon
 
     def _end(self, record: dict, outcome: str, status: Status) -> Status:
         record.update(outcome=outcome)

@@ -16,7 +16,13 @@ from py_trees.common import Status
 from executive.log import LogError
 from executive.timeline import load_timeline
 
-_COMPOSITES = {"Sequence"}
+# Logged composites as py_trees draws them: sequence {-}, fallback {o}, parallel /_/.
+_COMPOSITES = {
+    "Sequence": lambda name, kids: py_trees.composites.Sequence(name, memory=True, children=kids),
+    "Selector": lambda name, kids: py_trees.composites.Selector(name, memory=True, children=kids),
+    "Parallel": lambda name, kids: py_trees.composites.Parallel(
+        name, policy=py_trees.common.ParallelPolicy.SuccessOnAll(), children=kids),
+}
 _DECORATORS = {"PolicyLoop", "GroupRetry"}
 
 
@@ -37,7 +43,7 @@ def stand_in_tree(nodes: list[dict], statuses: dict[str, tuple[str, str]]) -> py
         kids = [build(child) for child in children.get(node["id"], [])]
         made: py_trees.behaviour.Behaviour
         if node["type"] in _COMPOSITES:
-            made = py_trees.composites.Sequence(node["name"], memory=True, children=kids)
+            made = _COMPOSITES[node["type"]](node["name"], kids)
         elif node["type"] in _DECORATORS:
             made = py_trees.decorators.PassThrough(name=node["name"], child=kids[0])
         else:

@@ -6,24 +6,34 @@ raises TaskFileError at the offending line and column, naming the valid choices.
 
 from __future__ import annotations
 
+import re
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
 from executive.errors import ErrorCollector, TaskFileError, choices_hint
-from executive.registry import ALGORITHM_PARAMS, NODE_TYPES
+from executive.policy import PolicyRule, policy_rules
+from executive.registry import NODE_TYPES
 from executive.scene_file import load_scene
 from executive.specs import (
     OP_FORMAT,
+    SUBTREE_FORMAT,
     TASK_FORMAT,
     CheckSpec,
+    ConditionSpec,
     DeltaSpec,
+    FallbackSpec,
     GroupSpec,
+    Item,
     OpTemplate,
+    ParallelSpec,
     ParamSpec,
     Source,
     StepSpec,
+    SubtreeSpec,
     TaskSpec,
     TreeNodeSpec,
+    all_items,
 )
 from executive.worlds import DEFAULT_WORLD, load_world
 from executive.yaml_fields import Keys
@@ -38,7 +48,7 @@ from executive.yaml_source import Located, load_located
 from perception.hierarchy import Relation
 from skills.library import all_skills
 from skills.scene import SceneSpec
-from trees import OPS_DIRECTORY, shipped_scenes, shipped_tasks
+from trees import OPS_DIRECTORY, shipped_scenes, shipped_subtrees, shipped_tasks
 
 PERCEPTION_MODES = ("tracked", "oracle")  # the first is the default
 CHECK_KINDS = ("hierarchy", "accompany")
@@ -48,42 +58,91 @@ MAX_INCLUDE_DEPTH = 16
 MAX_TICKS_RANGE = (1, 10_000_000)
 GROUP_ATTEMPTS_RANGE = (1, 50)
 PLANE_Z_RANGE_M = (-1.0, 2.0)
-OP_NUMBERS = (1, 8)
+MAX_OP_NUMBER = 99
 
-OP_KEYS = Keys(("format", "op", "name", "summary", "change", "roles", "check", "algorithm", "parameters", "tree"))
+OP_KEYS = Keys(("format", "op", "name", "summary", "change", "roles", "check", "algorithm", "parameters", "attempt"))
 CHECK_KEYS = Keys(("kind", "pair", "goal"), ("expect",))
 PARAM_SPEC_KEYS = Keys(("default", "description"), ("min", "max", "integer", "vector"))
 TASK_KEYS = Keys(("format", "task", "scene", "success", "steps"), ("perception", "max_ticks"))
-GROUP_KEYS = Keys(("id", "steps"), ("max_attempts",))
 STEP_KEYS = Keys(("op", "bind", "skill"), ("id", "recovery", "params", "delta"))
+CONDITION_KEYS = Keys(("op", "bind"), ("id", "params", "delta"))
+COMPOSITE_KEYS = {"group": Keys(("id", "steps"), ("max_attempts",)),
+                  "fallback": Keys(("id", "steps")),
+                  "parallel": Keys(("id", "steps"), ("policy",))}
+SUBTREE_CALL_KEYS = Keys(("file", "id"), ("ports", "params"))
+SUBTREE_KEYS = Keys(("format", "subtree", "steps"), ("summary", "ports"))
+# What an item of a steps list is, by its one key (else a step); the order is how it is found.
+ITEM_KINDS = ("include", "subtree", "group", "fallback", "parallel", "check")
+ITEM_ID = re.compile(r"[A-Za-z0-9_-]+")
+PARALLEL_POLICIES = ("all", "one")  # the first is the default
+THETA_FROM_KEYS = Keys(("from",))
 DELTA_KEYS = Keys((), ("plane_z_m", "components", "goal_offset_m"))
 
 
 # --- operation templates -------------------------------------------------------------------
 
 def load_op_template(path: str | Path) -> OpTemplate:
-    node = load_located(path)
+    """An operation template, with what it extends merged in under it (executive.specs.OP_FORMAT):
+    its policy rule (``algorithm``) supplies the loop around its ``attempt``, so the two cannot
+    disagree, and says which parameters the template must give."""
+    node = _extended(Path(path), ())
     root = _mapping(node, "an operation template", OP_KEYS)
-    _format(root, OP_FORMAT)
-    number = _number(root["op"], "op", *OP_NUMBERS, integer=True)
-    algorithm = _choice(root["algorithm"], "algorithm", tuple(ALGORITHM_PARAMS))
-    wanted = "alg2" if number in (7, 8) else "alg1"
-    if algorithm != wanted:
-        raise root["algorithm"].error(f"Op.{number} uses {wanted} (Alg. 1 for Op.1-6, Alg. 2 for Op.7-8)")
+    number = _number(root["op"], "op", 1, MAX_OP_NUMBER, integer=True)
+    rules = policy_rules()
+    rule = rules[_choice(root["algorithm"], "algorithm", rules)]
     roles_node = root["roles"]
     if not isinstance(roles_node.value, list) or not roles_node.value:
         raise roles_node.error("roles must be a non-empty list of names")
     roles = tuple(_string(role, "a role") for role in roles_node.value)
     check = _check(root["check"], roles)
     params = {name: _param_spec(name, value) for name, value in
-              _mapping(root["parameters"], "parameters", (), tuple(ALGORITHM_PARAMS[algorithm])).items()}
-    for name in ALGORITHM_PARAMS[algorithm]:
+              _mapping(root["parameters"], "parameters", (), rule.all_params).items()}
+    for name in rule.all_params:
         if name not in params:
-            raise root["parameters"].error(f"{algorithm} needs parameter {name!r}")
+            raise root["parameters"].error(f"{rule.name} needs parameter {name!r}")
     return OpTemplate(number=int(number), name=_string(root["name"], "name"),
                       summary=_string(root["summary"], "summary"), change=_string(root["change"], "change"),
-                      roles=roles, algorithm=algorithm, check=check, params=params,
-                      tree=_tree(root["tree"]), source=_source(node))
+                      roles=roles, policy=rule, check=check, params=params,
+                      tree=_tree(root["attempt"]), source=_source(node))
+
+
+def _extended(path: Path, stack: tuple[Path, ...]) -> Located:
+    """The template file's mapping over the one it ``extends`` (a file relative to it, itself
+    perhaps extending another): its keys replace the base's, except ``parameters``, merged per
+    parameter and per field (``theta0: {default: -6.0}`` changes only the default)."""
+    node = load_located(path)
+    fields = _mapping(node, "an operation template", (), OP_KEYS.required + OP_KEYS.optional + ("extends",))
+    if "format" not in fields:
+        raise node.error(f"an operation template is missing 'format' (format: {OP_FORMAT})")
+    if fields["format"].value == "contact-executive/op/1":
+        raise fields["format"].error(f"op/1 templates wrapped their tree in the loop (tree: {{alg1: {{child: ...}}}}); "
+                                     f"{OP_FORMAT} names the loop in 'algorithm' and gives the child as 'attempt'")
+    _format(fields, OP_FORMAT)
+    if "extends" not in fields:
+        return node
+    base_path = (path.parent / _string(fields["extends"], "extends")).resolve()
+    if base_path in stack or len(stack) >= MAX_INCLUDE_DEPTH:
+        raise fields["extends"].error(f"extends goes round or deeper than {MAX_INCLUDE_DEPTH}: "
+                                      + " -> ".join(p.name for p in stack + (base_path,)))
+    if not base_path.is_file():
+        raise fields["extends"].error(f"no such file: {base_path}")
+    base = _extended(base_path, stack + (path.resolve(),)).value
+    merged = {**base, **{key: value for key, value in fields.items() if key != "extends"}}
+    if "parameters" in fields and "parameters" in base:
+        merged["parameters"] = replace(fields["parameters"], value=_merged_parameters(
+            base["parameters"], fields["parameters"]))
+    return replace(node, value=merged)
+
+
+def _merged_parameters(base: Located, own: Located) -> dict[str, Located]:
+    base_specs = _mapping(base, "parameters", (), tuple(base.value))
+    merged = dict(base_specs)
+    for name, spec in _mapping(own, "parameters", (), tuple(own.value)).items():
+        if name in base_specs and isinstance(spec.value, dict) and isinstance(base_specs[name].value, dict):
+            merged[name] = replace(spec, value={**base_specs[name].value, **spec.value})
+        else:
+            merged[name] = spec
+    return merged
 
 
 def _check(node: Located, roles: tuple[str, ...]) -> CheckSpec:
@@ -151,14 +210,17 @@ def _tree(node: Located) -> TreeNodeSpec:
 
 
 def load_op_templates(directory: Path = OPS_DIRECTORY) -> dict[str, OpTemplate]:
-    """Every template in the directory, by name; the eight operations must all be there once."""
+    """Every template in the directory (its bases, in folders under it, are not operations), by
+    name: the operations are the files, each name and number used once."""
     templates: dict[str, OpTemplate] = {}
+    numbers: dict[int, OpTemplate] = {}
     for path in sorted(directory.glob("*.yaml")):
         template = load_op_template(path)
-        if template.name in templates:
-            raise TaskFileError(str(path), 1, 1, f"operation name {template.name!r} is taken by "
-                                                 f"{templates[template.name].source.path}")
-        templates[template.name] = template
+        for taken, what in ((templates.get(template.name), f"name {template.name!r}"),
+                            (numbers.get(template.number), f"number {template.number}")):
+            if taken is not None:
+                raise TaskFileError(str(path), 1, 1, f"operation {what} is taken by {taken.source.path}")
+        templates[template.name] = numbers[template.number] = template
     return templates
 
 
@@ -224,6 +286,18 @@ def _scene_path(value: str, folder: Path) -> Path | None:
     return shipped_scenes().get(value)
 
 
+@dataclass
+class _Reading:
+    """What reading one task (and the files it includes or calls) shares."""
+
+    templates: dict[str, OpTemplate]
+    scene: SceneSpec
+    scenes: SceneReader
+    errors: ErrorCollector
+    includes: list[str]
+    steps: dict[str, StepSpec]  # read so far, by id: what ``theta0: {from: ID}`` may name
+
+
 def _load_task(path: Path, templates: dict[str, OpTemplate], stack: tuple[Path, ...], scenes: SceneReader) -> TaskSpec:
     """Reports every error it can in one pass (up to MAX_ERRORS_PER_FILE): each top-level value
     and each step is checked on its own, so one mistake does not hide the next."""
@@ -240,101 +314,269 @@ def _load_task(path: Path, templates: dict[str, OpTemplate], stack: tuple[Path, 
     max_ticks: float | None = 60_000
     if "max_ticks" in root:
         max_ticks = errors.attempt(_number, root["max_ticks"], "max_ticks", *MAX_TICKS_RANGE, True)
-    includes: list[str] = []
-    items: list[StepSpec | GroupSpec] = []
+    reading = None
+    items: list[Item] = []
     success: str | None = None
     if scene is not None:  # steps bind the scene's regions and skills
+        reading = _Reading(templates, scene, scenes, errors, [], {})
         success = errors.attempt(_choice, root["success"], "success (ground truth)", scene.truths)
-        items = errors.attempt(_items, root["steps"], path, scene, templates, stack, includes, errors, scenes) or []
-    if scene is not None and not stack:  # the whole task, includes spliced in
+        items = errors.attempt(_items, root["steps"], path, stack, reading, "") or []
+    if scene is not None and not stack:  # the whole task, includes and subtrees spliced in
+        _check_ids(items, errors)
         _check_held(_flatten(items), scene, errors)
-    seen: dict[str, Source] = {}
-    for item in _all_items(items):
-        if item.id in seen:
-            errors.attempt(_raise, TaskFileError(item.source.path, item.source.line, item.source.column,
-                                                 f"step id {item.id!r} is already used at {seen[item.id]}"))
-        seen.setdefault(item.id, item.source)
     errors.raise_any()
     # raise_any raised if any part failed: each of these is set.
     assert name is not None and scene is not None and scene_name is not None and perception is not None \
-        and success is not None and max_ticks is not None
+        and success is not None and max_ticks is not None and reading is not None
     return TaskSpec(name=name, scene=scene_name, scene_spec=scene, perception=perception, success_truth=success,
                     max_ticks=int(max_ticks), steps=tuple(_flatten(items)), source=_source(node),
-                    includes=tuple(includes), items=tuple(items))
+                    includes=tuple(reading.includes), items=tuple(items),
+                    conditions=tuple(item for item in all_items(items) if isinstance(item, ConditionSpec)))
 
 
 def _raise(error: TaskFileError) -> None:
     raise error
 
 
-def _items(node: Located, path: Path, scene: SceneSpec, templates, stack: tuple[Path, ...],
-           includes: list[str], errors: ErrorCollector, scenes: SceneReader) -> list[StepSpec | GroupSpec]:
-    """A list of steps, groups and includes (spliced in); a step in error is reported and left out."""
+def _item_id(node: Located) -> str:
+    """An id: letters, digits, _ and - (a subtree call's items get ``call/`` before theirs)."""
+    value = _string(node, "id")
+    if not ITEM_ID.fullmatch(value):
+        raise node.error(f"id {value!r} may hold only letters, digits, _ and -")
+    return value
+
+
+def _items(node: Located, path: Path, stack: tuple[Path, ...], reading: _Reading, prefix: str) -> list[Item]:
+    """A list of steps, conditions, composites and includes (spliced in); an item in error is
+    reported and left out. ``prefix`` goes before every id (a subtree call's ``id/``)."""
     if not isinstance(node.value, list) or not node.value:
         raise node.error("steps must be a non-empty list")
-    items: list[StepSpec | GroupSpec] = []
+    items: list[Item] = []
+    errors = reading.errors
     for item in node.value:
-        if isinstance(item.value, dict) and "include" in item.value:
-            included = errors.attempt(_include, item, path, scene, templates, stack + (path.resolve(),), scenes)
+        kind = next((key for key in ITEM_KINDS if isinstance(item.value, dict) and key in item.value), None)
+        if kind == "include":
+            included = errors.attempt(_include, item, path, stack + (path.resolve(),), reading)
             if included is not None:
                 items.extend(included.items)
-                includes.append(included.source.path)
-        elif isinstance(item.value, dict) and "group" in item.value:
-            group = errors.attempt(_group, item, path, scene, templates, stack, includes, errors, scenes)
-            if group is not None:
-                items.append(group)
+                reading.includes.append(included.source.path)
+        elif kind == "subtree":
+            call = errors.attempt(_subtree, item, path, stack + (path.resolve(),), reading, prefix)
+            if call is not None:
+                items.append(call)
+        elif kind in ("group", "fallback", "parallel"):
+            composite = errors.attempt(_composite, kind, item, path, stack, reading, prefix)
+            if composite is not None:
+                items.append(composite)
+        elif kind == "check":
+            condition = errors.attempt(_condition, item, reading, prefix)
+            if condition is not None:
+                items.append(condition)
         else:
-            step = errors.attempt(_step, item, templates, scene)
+            step = errors.attempt(_step, item, reading, prefix)
             if step is not None:
                 items.append(step)
     return items
 
 
-def _group(item: Located, path: Path, scene: SceneSpec, templates, stack: tuple[Path, ...],
-           includes: list[str], errors: ErrorCollector, scenes: SceneReader) -> GroupSpec:
-    group = _mapping(_mapping(item, "a group item", ("group",))["group"], "a group", GROUP_KEYS)
-    attempts = _number(group["max_attempts"], "max_attempts", *GROUP_ATTEMPTS_RANGE, integer=True) \
-        if "max_attempts" in group else 1
-    return GroupSpec(id=_string(group["id"], "id"), max_attempts=int(attempts),
-                     items=tuple(_items(group["steps"], path, scene, templates, stack, includes, errors,
-                                        scenes)),
-                     source=_source(item))
+def _composite(kind: str, item: Located, path: Path, stack: tuple[Path, ...], reading: _Reading,
+               prefix: str) -> GroupSpec | FallbackSpec | ParallelSpec:
+    """``group:`` (redo from the first step), ``fallback:`` (the first that succeeds) or
+    ``parallel:`` (all at once, each child on its own hand)."""
+    fields = _mapping(_mapping(item, f"a {kind} item", (kind,))[kind], f"a {kind}", COMPOSITE_KEYS[kind])
+    item_id = prefix + _item_id(fields["id"])
+    attempts = _number(fields["max_attempts"], "max_attempts", *GROUP_ATTEMPTS_RANGE, integer=True) \
+        if "max_attempts" in fields else 1
+    policy = _choice(fields["policy"], "parallel policy", PARALLEL_POLICIES) if "policy" in fields \
+        else PARALLEL_POLICIES[0]
+    children = tuple(_items(fields["steps"], path, stack, reading, prefix))
+    if kind == "group":
+        return GroupSpec(id=item_id, max_attempts=int(attempts), items=children, source=_source(item))
+    if kind == "fallback":
+        return FallbackSpec(id=item_id, items=children, source=_source(item))
+    _check_hands_apart(children, reading.scene, fields["steps"])
+    return ParallelSpec(id=item_id, policy=policy, items=children, source=_source(item))
 
 
-def _all_items(items) -> list:
-    found = []
-    for item in items:
-        found.append(item)
-        if isinstance(item, GroupSpec):
-            found.extend(_all_items(item.items))
-    return found
+def _hands(item: Item, scene: SceneSpec) -> set[str]:
+    """The hands an item's skills (and recoveries) move, as their contracts say."""
+    skills = [name for step in _flatten([item]) for name in (step.skill, step.recovery) if name]
+    return {hand for name in skills if name in scene.contracts for hand in scene.contracts[name].hands}
+
+
+def _check_hands_apart(children: tuple[Item, ...], scene: SceneSpec, node: Located) -> None:
+    """A parallel's children move different hands: one hand cannot follow two skills at once."""
+    taken: dict[str, str] = {}
+    for child in children:
+        for hand in sorted(_hands(child, scene)):
+            if hand in taken:
+                raise node.error(f"{child.id!r} and {taken[hand]!r} both move the {hand} hand; the items of a "
+                                 f"parallel each need their own hand")
+            taken[hand] = child.id
+
+
+def _condition(item: Located, reading: _Reading, prefix: str) -> ConditionSpec:
+    """``check: {op, bind, id?, params: {delta0_m}?, delta?}`` — the operation's check alone."""
+    fields = _mapping(_mapping(item, "a check item", ("check",))["check"], "a check", CONDITION_KEYS)
+    template = reading.templates[_choice(fields["op"], "operation", reading.templates)]
+    if template.check.kind != "hierarchy":
+        raise fields["op"].error(f"{template.name}'s check ({template.check.kind}) compares the camera's looks "
+                                 f"before and after its skill; only a hierarchy check stands alone")
+    bindings = {role: _choice(value, f"region for role {role}", reading.scene.regions)
+                for role, value in _mapping(fields["bind"], "bind", template.roles).items()}
+    params = {"delta0_m": template.params["delta0_m"].default}
+    if "params" in fields:
+        for name, value in _mapping(fields["params"], "params", (), ("delta0_m",)).items():
+            params[name] = _param_value(template.params[name], value)
+    delta = _delta(fields["delta"]) if "delta" in fields else DeltaSpec()
+    condition_id = prefix + (_item_id(fields["id"]) if "id" in fields else f"{template.name}_check")
+    return ConditionSpec(id=condition_id, template=template, bindings=bindings, params=params, delta=delta,
+                         source=_source(item))
 
 
 def _flatten(items) -> list[StepSpec]:
-    return [item for item in _all_items(items) if isinstance(item, StepSpec)]
+    return [item for item in all_items(items) if isinstance(item, StepSpec)]
 
 
-def _include(item: Located, path: Path, scene: SceneSpec, templates, stack: tuple[Path, ...],
-             scenes: SceneReader) -> TaskSpec:
+def _include(item: Located, path: Path, stack: tuple[Path, ...], reading: _Reading) -> TaskSpec:
     fields = _mapping(item, "an include", ("include",))
     target = (path.parent / _string(fields["include"], "include")).resolve()
-    if target in stack:
-        chain = " -> ".join(p.name for p in stack + (target,))
-        raise fields["include"].error(f"include cycle: {chain}")
-    if len(stack) >= MAX_INCLUDE_DEPTH:
-        raise fields["include"].error(f"includes nest deeper than {MAX_INCLUDE_DEPTH}")
+    _check_nesting(fields["include"], target, stack)
     if not target.exists():
         raise fields["include"].error(f"no such file: {target}")
-    included = _load_task(target, templates, stack, scenes)
+    included = _load_task(target, reading.templates, stack, reading.scenes)
     assert included.scene_spec is not None
+    scene = reading.scene
     if included.scene_spec is not scene:
         raise fields["include"].error(f"{target.name} is for scene {included.scene!r} ({included.scene_spec.path}), "
                                       f"this task for {scene.name!r} ({scene.path})")
     return included
 
 
-def _step(node: Located, templates: dict[str, OpTemplate], scene: SceneSpec) -> StepSpec:
+def _check_nesting(node: Located, target: Path, stack: tuple[Path, ...]) -> None:
+    if target in stack:
+        chain = " -> ".join(p.name for p in stack + (target,))
+        raise node.error(f"include cycle: {chain}")
+    if len(stack) >= MAX_INCLUDE_DEPTH:
+        raise node.error(f"includes and subtrees nest deeper than {MAX_INCLUDE_DEPTH}")
+
+
+# --- subtrees ------------------------------------------------------------------------------
+
+def find_subtree(value: str, folder: Path) -> Path | None:
+    """A subtree file relative to ``folder``, else the shipped subtree of that name, else None."""
+    target = folder / value
+    if target.is_file():
+        return target
+    return shipped_subtrees().get(value.removesuffix(".yaml"))
+
+
+def _subtree(item: Located, path: Path, stack: tuple[Path, ...], reading: _Reading, prefix: str) -> SubtreeSpec:
+    """``subtree: {file, id, ports?, params?}`` — a subtree file's steps with its ports bound
+    ($name in the file becomes the port's value), every id prefixed ``id/``, and each inner
+    step's params overridden by ``params: {STEP_ID: {...}}``."""
+    fields = _mapping(_mapping(item, "a subtree item", ("subtree",))["subtree"], "a subtree call", SUBTREE_CALL_KEYS)
+    name = _string(fields["file"], "file")
+    target = find_subtree(name, path.parent)
+    if target is None:
+        raise fields["file"].error(f"no subtree file {name!r} beside the task, nor a shipped subtree"
+                                   f"{choices_hint(name, shipped_subtrees())}")
+    target = target.resolve()
+    _check_nesting(fields["file"], target, stack)
+    root = _mapping(load_located(target), "a subtree file", SUBTREE_KEYS)
+    _format(root, SUBTREE_FORMAT)
+    declared = _mapping(root["ports"], "ports", (), tuple(root["ports"].value)) if "ports" in root else {}
+    for port, description in declared.items():
+        _string(description, f"port {port!r}'s description")
+    given = _mapping(fields["ports"], "ports", tuple(declared), ()) if "ports" in fields else {}
+    if declared and "ports" not in fields:
+        raise item.error(f"subtree {target.name} needs ports: {', '.join(declared)}")
+    ports = {port: _port_value(value, port) for port, value in given.items()}
+    call_id = _item_id(fields["id"])
+    steps = _bind_ports(root["steps"], ports, fields["id"])
+    if "params" in fields:
+        steps = _override_params(steps, _mapping(fields["params"], "params", (), _inner_ids(steps)))
+    items = tuple(_items(steps, target, stack, reading, f"{prefix}{call_id}/"))
+    return SubtreeSpec(id=prefix + call_id, file=str(target), ports=ports, items=items, source=_source(item))
+
+
+def _port_value(node: Located, port: str) -> str | float:
+    """A port's value: a name or a number."""
+    if isinstance(node.value, bool) or not isinstance(node.value, (str, int, float)):
+        raise node.error(f"port {port!r} must be a name or a number, got {_kind(node.value)}")
+    return node.value
+
+
+def _bind_ports(node: Located, ports: dict[str, str | float], call: Located) -> Located:
+    """The subtree's steps with every scalar ``$port`` replaced by the port's value (kept at its
+    place in the subtree file, so later errors point there)."""
+    value = node.value
+    if isinstance(value, str) and value.startswith("$"):
+        port = value[1:]
+        if port not in ports:
+            raise node.error(f"no port {port!r} in this subtree{choices_hint(port, ports)} (called at {_source(call)})")
+        return replace(node, value=ports[port])
+    if isinstance(value, dict):
+        return replace(node, value={key: _bind_ports(child, ports, call) for key, child in value.items()})
+    if isinstance(value, list):
+        return replace(node, value=[_bind_ports(child, ports, call) for child in value])
+    return node
+
+
+def _inner_ids(steps: Located) -> tuple[str, ...]:
+    """The ids a subtree file's steps and composites give themselves (at any depth)."""
+    found: list[str] = []
+
+    def visit(items: Located) -> None:
+        for item in items.value if isinstance(items.value, list) else ():
+            if not isinstance(item.value, dict):
+                continue
+            body = next((item.value[key] for key in ITEM_KINDS if key in item.value), item)
+            if isinstance(body.value, dict):
+                if "id" in body.value and isinstance(body.value["id"].value, str):
+                    found.append(body.value["id"].value)
+                elif "op" in body.value and isinstance(body.value["op"].value, str):
+                    found.append(body.value["op"].value)
+                if "steps" in body.value:
+                    visit(body.value["steps"])
+    visit(steps)
+    return tuple(found)
+
+
+def _override_params(steps: Located, overrides: dict[str, Located]) -> Located:
+    """The steps with ``overrides[STEP_ID]``'s keys merged over that step's params."""
+    param_names = tuple(sorted({name for rule in policy_rules().values() for name in rule.all_params}))
+    def visit(node: Located) -> Located:
+        if isinstance(node.value, list):
+            return replace(node, value=[visit(child) for child in node.value])
+        if not isinstance(node.value, dict):
+            return node
+        value = {key: visit(child) if key in ITEM_KINDS or key == "steps" else child
+                 for key, child in node.value.items()}
+        own_id = value.get("id", value.get("op"))
+        if own_id is not None and own_id.value in overrides and "op" in value:
+            extra = _mapping(overrides[own_id.value], f"params for {own_id.value!r}", (), param_names)
+            base = value["params"].value if "params" in value else {}
+            where = value.get("params", overrides[own_id.value])
+            value["params"] = replace(where, value={**base, **extra})
+        return replace(node, value=value)
+    return visit(steps)
+
+
+# --- the task as a whole -------------------------------------------------------------------
+
+def _check_ids(items: list[Item], errors: ErrorCollector) -> None:
+    seen: dict[str, Source] = {}
+    for item in all_items(items):
+        if item.id in seen:
+            errors.attempt(_raise, TaskFileError(item.source.path, item.source.line, item.source.column,
+                                                 f"step id {item.id!r} is already used at {seen[item.id]}"))
+        seen.setdefault(item.id, item.source)
+
+
+def _step(node: Located, reading: _Reading, prefix: str) -> StepSpec:
     fields = _mapping(node, "a step", STEP_KEYS)
+    scene, templates = reading.scene, reading.templates
     template = templates[_choice(fields["op"], "operation", templates)]
     bind_node = fields["bind"]
     bindings = {role: _choice(value, f"region for role {role}", scene.regions)
@@ -343,27 +585,49 @@ def _step(node: Located, templates: dict[str, OpTemplate], scene: SceneSpec) -> 
     recovery = _choice(fields["recovery"], "recovery skill", scene.skill_names) if "recovery" in fields else None
     delta = _delta(fields["delta"]) if "delta" in fields else DeltaSpec()
     params = {name: spec.default for name, spec in template.params.items()}
+    theta_from = None
+    where = fields.get("params", node)
     if "params" in fields:
         for name, value in _mapping(fields["params"], "params", (), tuple(template.params)).items():
-            params[name] = _param_value(template.params[name], value)
-    _check_theta(params["theta0"], delta, template.algorithm, fields.get("params", node))
-    _check_contract(scene, template, fields, skill, recovery, params["theta0"], node)
+            if name == "theta0" and isinstance(value.value, dict):
+                source = _theta_source(value, reading, template)
+                theta_from, where = source.id, value
+                params[name] = source.params["theta0"]
+            else:
+                params[name] = _param_value(template.params[name], value)
+    _check_theta(params["theta0"], delta, template.policy, where)
+    _check_contract(scene, template, fields, skill, recovery, params["theta0"], where)
     for lower, upper in (("epsilon_min", "epsilon0"),):
         if lower in params and params[lower] > params[upper]:
             raise fields.get("params", node).error(f"{lower} = {params[lower]} exceeds {upper} = {params[upper]}")
-    step_id = _string(fields["id"], "id") if "id" in fields else template.name
-    return StepSpec(id=step_id, template=template, bindings=bindings, skill=skill, recovery=recovery,
-                    params=params, delta=delta, source=_source(node))
+    step_id = prefix + (_item_id(fields["id"]) if "id" in fields else template.name)
+    step = StepSpec(id=step_id, template=template, bindings=bindings, skill=skill, recovery=recovery,
+                    params=params, delta=delta, source=_source(node), theta_from=theta_from)
+    reading.steps.setdefault(step_id, step)
+    return step
+
+
+def _theta_source(node: Located, reading: _Reading, template: OpTemplate) -> StepSpec:
+    """``theta0: {from: ID}`` — the earlier step (read before this one) whose learnt Θ this
+    step starts from; it runs the same algorithm."""
+    from_node = _mapping(node, "theta0 from a step", THETA_FROM_KEYS)["from"]
+    source_id = _string(from_node, "from")
+    source = reading.steps.get(source_id)
+    if source is None:
+        raise from_node.error(f"theta0 from {source_id!r}: no step before this one has that id"
+                              f"{choices_hint(source_id, reading.steps)}")
+    if source.template.algorithm != template.algorithm:
+        raise from_node.error(f"theta0 from {source_id!r}: that step runs {source.template.algorithm}, "
+                              f"this one {template.algorithm}")
+    return source
 
 
 def _check_contract(scene: SceneSpec, template: OpTemplate, fields: dict[str, Located], skill: str,
-                    recovery: str | None,
-                    theta0: Any, node: Located) -> None:
-    """The step against its skill's contract (skills.contract): Θ's size and bounds, role A bound
-    to what the skill moves, and a recovery that recovers this skill."""
+                    recovery: str | None, theta0: Any, where: Located) -> None:
+    """The step against its skill's contract (skills.contract): Θ's size and bounds (errors at
+    ``where``), role A bound to what the skill moves, and a recovery that recovers this skill."""
     contract = scene.contracts.get(skill)
     if contract is not None:
-        where = fields.get("params", node)
         values = list(theta0) if isinstance(theta0, tuple) else [theta0]
         if contract.theta is None:
             raise fields["skill"].error(f"skill {skill!r} takes no Θ, so it cannot perform a step; it is a "
@@ -428,11 +692,11 @@ def _delta(node: Located) -> DeltaSpec:
     return DeltaSpec(plane_z_m=plane, components=components, goal_offset_m=goal)
 
 
-def _check_theta(theta0: Any, delta: DeltaSpec, algorithm: str, node: Located) -> None:
-    """Alg. 1: one Θ entry per δ component (or one, δ unused); Alg. 2: one more, first, for ε."""
+def _check_theta(theta0: Any, delta: DeltaSpec, policy: PolicyRule, node: Located) -> None:
+    """One Θ entry per δ component (or one, δ unused), after the rule's own (Alg. 2: one, for ε)."""
     size = len(theta0) if isinstance(theta0, tuple) else 1
-    extra = 1 if algorithm == "alg2" else 0
+    extra = policy.extra_theta
     wanted = max(len(delta.components), 1 - extra) + extra
     if size != wanted:
         raise node.error(f"theta0 has {size} value(s); with delta.components {list(delta.components)} "
-                         f"{algorithm} needs {wanted}")
+                         f"{policy.name} needs {wanted}")

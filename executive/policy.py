@@ -1,4 +1,5 @@
-"""The paper's policy updates and goal tests, as free functions.
+"""The paper's policy updates and goal tests, as free functions, and the update rules policy
+loops take (PolicyRule: Alg. 1, Alg. 2, and any a package registers).
 
 Θ is the skill's policy parameter, a vector with one entry per δ component used (or one entry
 when δ is not used); δ [m] is the misalignment parallel to the contact surface, δ = (x_B − x_A) − g.
@@ -6,6 +7,11 @@ A skill reads Θ as "aim short of B's nominal place by Θ", so Θ ← Θ − η�
 """
 
 from __future__ import annotations
+
+import importlib.metadata
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -73,3 +79,50 @@ def alg2_update(theta: np.ndarray, epsilon: float, relation: Relation | None,
     if delta_m is not None and delta_m.size:
         updated[1:] -= eta * delta_m
     return updated, max(epsilon_min, eta_epsilon * epsilon)
+
+
+@dataclass(frozen=True)
+class PolicyRule:
+    """A policy loop's update rule, as an operation template names it (``algorithm:``).
+
+    params: what the rule reads beyond LOOP_PARAMS (the template gives their defaults and
+    bounds); extra_theta: Θ entries before δ's (Alg. 2: one, normal to the contact surface);
+    update(Θ, ε, S, δ, params) → (Θ, ε) after a miss, δ None when unmeasured.
+    """
+
+    name: str
+    summary: str
+    params: tuple[str, ...]
+    extra_theta: int
+    update: Callable[[np.ndarray, float, Relation | None, np.ndarray | None, Mapping[str, Any]],
+                     tuple[np.ndarray, float]]
+
+    @property
+    def all_params(self) -> tuple[str, ...]:
+        return LOOP_PARAMS + self.params
+
+
+# What every policy loop reads: Θ0, η, δ0, and its bounds in attempts and simulated time.
+LOOP_PARAMS = ("theta0", "eta", "delta0_m", "max_attempts", "timeout_s")
+
+ALG1 = PolicyRule("alg1", "Alg. 1: Θ ← Θ − η·δ after a miss", (), 0,
+                  lambda theta, epsilon, relation, delta, params: (alg1_update(theta, delta, params["eta"]), epsilon))
+ALG2 = PolicyRule("alg2", "Alg. 2: Θ ← Θ ± ε − η·δ by the state seen, ε ← max(ε_min, η_ε·ε)",
+                  ("epsilon0", "epsilon_min", "eta_epsilon", "independent_step"), 1,
+                  lambda theta, epsilon, relation, delta, params: alg2_update(
+                      theta, epsilon, relation, delta, params["eta"], params["epsilon_min"], params["eta_epsilon"],
+                      params["independent_step"]))
+ENTRY_POINT_GROUP = "contact_executive.policies"
+
+
+def policy_rules() -> dict[str, PolicyRule]:
+    """Alg. 1 and Alg. 2, and the rules installed packages expose through the
+    ``contact_executive.policies`` entry-point group (each names a PolicyRule; the built-in
+    names cannot be replaced)."""
+    rules = {rule.name: rule for rule in (ALG1, ALG2)}
+    for point in importlib.metadata.entry_points(group=ENTRY_POINT_GROUP):
+        rule = point.load()
+        if not isinstance(rule, PolicyRule):
+            raise TypeError(f"entry point {point.name!r} ({point.value}) is not a PolicyRule")
+        rules.setdefault(rule.name, rule)
+    return rules

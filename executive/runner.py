@@ -19,12 +19,13 @@ import py_trees
 from py_trees.common import Status
 
 from executive.behaviours import AccompanyCheck
+from executive.board import logged_values
 from executive.builder import build_tree, preorder, structure
 from executive.context import RunContext
 from executive.eye import PERCEPTION_PERIOD_S, Eye
 from executive.log import LOG_FORMAT, TreeLog
 from executive.policy import accompanied
-from executive.specs import TaskSpec
+from executive.specs import ConditionSpec, StepSpec, TaskSpec
 from executive.tracking import RegionTracking
 from executive.worlds import DEFAULT_WORLD, build_world
 from perception.hierarchy import ObjectView
@@ -128,12 +129,15 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
                               "algorithm": s.template.algorithm, "bindings": s.bindings,
                               "skill": s.skill, "recovery": s.recovery, "params": s.params}
                              for s in task.steps],
+                   "conditions": [{"id": c.id, "op": c.template.number, "name": c.template.name,
+                                   "bindings": c.bindings, "params": c.params} for c in task.conditions],
                    "tree": nodes})
         tree = py_trees.trees.BehaviourTree(root)
         visited = VisitedNodes(ids, preorder(root))
         tree.visitors.append(visited)
         status, reason = "tick_limit", f"no outcome after {task.max_ticks} ticks"
-        steps_by_id = {step.id: step for step in task.steps}
+        checked: list[StepSpec | ConditionSpec] = [*task.steps, *task.conditions]
+        steps_by_id = {step.id: step for step in checked}
         true_looks: dict[str, np.ndarray] = {}  # step → where the rendered regions were at its look
         for tick in range(1, task.max_ticks + 1):
             context.events.clear()
@@ -155,7 +159,7 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
                     attempts.append(event)
             if options.log_ticks:
                 log.write({"type": "tick", "tick": tick, "time_s": world.time_s,
-                           "nodes": visited.lines(), "blackboard": _blackboard(task),
+                           "nodes": visited.lines(), "blackboard": logged_values([step.id for step in task.steps]),
                            "events": context.events, "frames": frames})
             completed = tick
             if root.status in (Status.SUCCESS, Status.FAILURE):
@@ -274,20 +278,6 @@ class VisitedNodes(py_trees.visitors.VisitorBase):
                 self._entries.append([node_id, behaviour.status.value, behaviour.feedback_message])
                 self._logged[node_id] = behaviour.status.value
         return self._entries
-
-
-def _blackboard(task: TaskSpec) -> dict:
-    storage = py_trees.blackboard.Blackboard.storage
-    values = {}
-    for step in task.steps:
-        entry = {}
-        for key in ("theta", "epsilon", "attempt", "relation", "delta_m"):
-            name = f"/{step.id}/{key}"
-            if name in storage:
-                entry[key] = storage[name]
-        if entry:
-            values[step.id] = entry
-    return values
 
 
 def _last_message(root: py_trees.behaviour.Behaviour) -> str:

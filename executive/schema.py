@@ -16,8 +16,9 @@ import sys
 
 from executive import loader
 from executive.loader import Keys
-from executive.registry import ALGORITHM_PARAMS, NODE_TYPES
-from executive.specs import OP_FORMAT, TASK_FORMAT, ParamSpec
+from executive.policy import policy_rules
+from executive.registry import NODE_TYPES
+from executive.specs import OP_FORMAT, SUBTREE_FORMAT, TASK_FORMAT, ParamSpec
 from perception.hierarchy import Relation
 from trees import SCHEMAS_DIRECTORY, shipped_scenes
 
@@ -64,7 +65,7 @@ def task_schema(templates=None) -> dict:
     for template in sorted(templates.values(), key=lambda t: t.number):
         for name, spec in template.params.items():
             param_specs.setdefault(name, spec)
-    params = {}
+    params: dict[str, dict] = {}
     for name, spec in param_specs.items():
         number: dict[str, object] = {"type": "integer" if spec.integer else "number"}
         if spec.minimum is not None:
@@ -73,6 +74,10 @@ def task_schema(templates=None) -> dict:
             number["maximum"] = spec.maximum
         params[name] = ({"oneOf": [number, {"type": "array", "items": number, "minItems": 1}]} if spec.vector
                         else number) | {"description": spec.description}
+    theta_from = _object(loader.THETA_FROM_KEYS, {"from": {"type": "string", "description": "an earlier step's id"}},
+                         "start from the Θ that step learnt")
+    theta0: dict = params["theta0"]
+    params["theta0"] = {"oneOf": [*theta0["oneOf"], theta_from], "description": theta0["description"]}
     delta = _object(loader.DELTA_KEYS, {
         "plane_z_m": _range(*loader.PLANE_Z_RANGE_M, description="the plane δ is measured on, z [m, world]"),
         "components": {"type": "array", "items": {"enum": list(loader.DELTA_COMPONENTS)}, "uniqueItems": True,
@@ -80,26 +85,52 @@ def task_schema(templates=None) -> dict:
         "goal_offset_m": {"type": "array", "items": {"type": "number"}, "minItems": 2, "maxItems": 2,
                           "description": "g: B's wanted offset from A [m] (x, y)"}},
         "how δ is measured")
+    bind = {"type": "object", "properties": {role: _name(regions, f"the scene's region bound to role {role}")
+                                             for role in roles},
+            "additionalProperties": False, "description": "the scene's regions bound to the roles"}
     step = _object(loader.STEP_KEYS, {
         "op": _enum(templates, "the operation template (executive ops lists them)"),
         "id": {"type": "string", "description": "the step's id (default: the operation's name)"},
-        "bind": {"type": "object", "properties": {role: _name(regions, f"the scene's region bound to role {role}")
-                                                  for role in roles},
-                 "additionalProperties": False, "description": "the scene's regions bound to the roles"},
+        "bind": bind,
         "skill": _name(skills, "the scene's skill that performs the operation"),
         "recovery": _name(skills, "the scene's skill run before every retry"),
         "params": {"type": "object", "properties": params, "additionalProperties": False,
                    "description": "the policy's parameters (defaults and bounds in the template)"},
         "delta": {"$ref": "#/definitions/delta"}},
         "an operation instance")
-    group = {"type": "object", "required": ["group"], "additionalProperties": False, "properties": {
-        "group": _object(loader.GROUP_KEYS, {
-            "id": {"type": "string"},
-            "max_attempts": _range(*loader.GROUP_ATTEMPTS_RANGE, integer=True,
-                                   description="times the group may be redone from its first step"),
-            "steps": {"$ref": "#/definitions/steps"}}, "steps redone together when one fails")}}
-    include = {"type": "object", "required": ["include"], "additionalProperties": False,
-               "properties": {"include": {"type": "string", "description": "a task file, relative to this one"}}}
+    check = _object(loader.CONDITION_KEYS, {
+        "op": _enum(templates, "the operation whose check this is"),
+        "id": {"type": "string", "description": "the condition's id (default: <operation>_check)"},
+        "bind": bind,
+        "params": {"type": "object", "properties": {"delta0_m": params["delta0_m"]}, "additionalProperties": False},
+        "delta": {"$ref": "#/definitions/delta"}},
+        "the operation's check alone: succeeds when the camera shows its goal")
+    composite_properties = {
+        "group": {"id": {"type": "string"},
+                  "max_attempts": _range(*loader.GROUP_ATTEMPTS_RANGE, integer=True,
+                                         description="times the group may be redone from its first step"),
+                  "steps": {"$ref": "#/definitions/steps"}},
+        "fallback": {"id": {"type": "string"}, "steps": {"$ref": "#/definitions/steps"}},
+        "parallel": {"id": {"type": "string"}, "steps": {"$ref": "#/definitions/steps"},
+                     "policy": _enum(loader.PARALLEL_POLICIES, "all: succeed when every item has; one: when one has")}}
+    composite_summaries = {"group": "steps redone together when one fails",
+                           "fallback": "its items in order until one succeeds",
+                           "parallel": "its items at once, each on its own hand"}
+    items = [{"$ref": "#/definitions/step"}]
+    for kind in ("group", "fallback", "parallel"):
+        items.append(_item(kind, _object(loader.COMPOSITE_KEYS[kind], composite_properties[kind],
+                                         composite_summaries[kind])))
+    items += [_item("check", check), _item("subtree", _object(loader.SUBTREE_CALL_KEYS, {
+        "file": {"type": "string", "description": "a subtree file, relative to this one, or a shipped subtree's name"},
+        "id": {"type": "string", "description": "prefixed to every id inside: ID.step"},
+        "ports": {"type": "object", "additionalProperties": {"type": ["string", "number"]},
+                  "description": "a value (a name or a number) for each of the subtree's ports ($name inside it)"},
+        "params": {"type": "object", "additionalProperties": {"$ref": "#/definitions/params"},
+                   "description": "params over those of the subtree's steps, by their id in the file"}},
+        "a subtree file's steps, ports bound, ids prefixed")),
+        _item("include", {"type": "string", "description": "a task file, relative to this one"})]
+    definitions = {"steps": {"type": "array", "minItems": 1, "items": {"oneOf": items}}, "step": step,
+                   "delta": delta, "params": step["properties"]["params"]}
     return {
         "$schema": DRAFT, "$id": "contact-executive/task.schema.json", "title": "contact-executive task",
         **_object(loader.TASK_KEYS, {
@@ -111,14 +142,49 @@ def task_schema(templates=None) -> dict:
             "perception": _enum(loader.PERCEPTION_MODES, "regions tracked from frames, or rendered alone"),
             "max_ticks": _range(*loader.MAX_TICKS_RANGE, integer=True, description="ticks before the run stops"),
             "steps": {"$ref": "#/definitions/steps"}}),
-        "definitions": {"steps": {"type": "array", "minItems": 1,
-                                  "items": {"oneOf": [{"$ref": "#/definitions/step"}, group, include]}},
-                        "step": step, "delta": delta},
+        "definitions": definitions,
     }
 
 
+def _item(key: str, body: dict) -> dict:
+    """A steps-list item written as ``{key: body}``."""
+    return {"type": "object", "required": [key], "additionalProperties": False, "properties": {key: body}}
+
+
+def subtree_schema(templates=None) -> dict:
+    task = task_schema(templates)
+    return {
+        "$schema": DRAFT, "$id": "contact-executive/subtree.schema.json", "title": "contact-executive subtree",
+        **_object(loader.SUBTREE_KEYS, {
+            "format": {"const": SUBTREE_FORMAT},
+            "subtree": {"type": "string", "description": "the subtree's name"},
+            "summary": {"type": "string"},
+            "ports": {"type": "object", "additionalProperties": {"type": "string"},
+                      "description": "what a call binds, each with its meaning; $name in the steps"},
+            "steps": {"$ref": "#/definitions/steps"}}),
+        "definitions": _with_ports(task["definitions"]),
+    }
+
+
+PORT = {"type": "string", "pattern": "^[$]", "description": "a port of the subtree, bound by its call"}
+
+
+def _with_ports(schema):
+    """The schema with a ``$port`` allowed wherever a number or a choice is (names are any
+    string already)."""
+    if isinstance(schema, list):
+        return [_with_ports(part) for part in schema]
+    if not isinstance(schema, dict):
+        return schema
+    rewritten = {key: _with_ports(value) for key, value in schema.items()}
+    if rewritten.get("type") in ("number", "integer") or "enum" in rewritten:
+        return {"anyOf": [rewritten, PORT]}
+    return rewritten
+
+
 def op_schema() -> dict:
-    all_params = sorted({name for names in ALGORITHM_PARAMS.values() for name in names})
+    rules = policy_rules()
+    all_params = sorted({name for rule in rules.values() for name in rule.all_params})
     node_properties: dict[str, dict] = {}
     node = {"type": "object", "minProperties": 1, "maxProperties": 1, "properties": node_properties,
             "additionalProperties": False}
@@ -133,15 +199,20 @@ def op_schema() -> dict:
             if node_type.children == "one":
                 body["required"] = ["child"]
         node_properties[name] = body | {"description": node_type.summary}
-    param_spec = _object(loader.PARAM_SPEC_KEYS, {
+    # A template that extends another may change one field of a parameter: none is required here.
+    param_keys = Keys((), loader.PARAM_SPEC_KEYS.required + loader.PARAM_SPEC_KEYS.optional)
+    param_spec = _object(param_keys, {
         "default": {"oneOf": [{"type": "number"}, {"type": "array", "items": {"type": "number"}}]},
         "description": {"type": "string"}, "min": {"type": "number"}, "max": {"type": "number"},
         "integer": {"type": "boolean"}, "vector": {"type": "boolean", "description": "Θ may be a list"}})
+    # A template gives every key, with what it extends; a base (trees/ops/bases/) only some.
+    keys = Keys(("format",), loader.OP_KEYS.required[1:] + ("extends",))
     return {
         "$schema": DRAFT, "$id": "contact-executive/op.schema.json", "title": "contact-executive operation template",
-        **_object(loader.OP_KEYS, {
+        **_object(keys, {
             "format": {"const": OP_FORMAT},
-            "op": _range(*loader.OP_NUMBERS, integer=True, description="the operation's number"),
+            "extends": {"type": "string", "description": "a template file (relative to this one) this one changes"},
+            "op": _range(1, loader.MAX_OP_NUMBER, integer=True, description="the operation's number"),
             "name": {"type": "string"}, "summary": {"type": "string"}, "change": {"type": "string"},
             "roles": {"type": "array", "items": {"type": "string"}, "minItems": 1},
             "check": _object(loader.CHECK_KEYS, {
@@ -149,15 +220,16 @@ def op_schema() -> dict:
                 "pair": {"type": "array", "items": {"type": "string"}, "minItems": 2, "maxItems": 2},
                 "goal": _enum(loader.GOALS, "aligned: S = expect, |δ| < δ0; apart: independent, |δ| > δ0"),
                 "expect": _enum([r.value for r in Relation], "the relation wanted (hierarchy checks)")}),
-            "algorithm": _enum(ALGORITHM_PARAMS, "the policy loop"),
+            "algorithm": _enum(rules, "the policy loop around the attempt: "
+                               + "; ".join(rule.summary for rule in rules.values())),
             "parameters": {"type": "object", "additionalProperties": False,
                            "properties": {name: {"$ref": "#/definitions/param"} for name in all_params}},
-            "tree": {"$ref": "#/definitions/node"}}),
+            "attempt": {"$ref": "#/definitions/node"}}),
         "definitions": {"node": node, "param": param_spec},
     }
 
 
-SCHEMAS = {"task.schema.json": task_schema, "op.schema.json": op_schema}
+SCHEMAS = {"task.schema.json": task_schema, "op.schema.json": op_schema, "subtree.schema.json": subtree_schema}
 
 
 def schema_texts() -> dict[str, str]:

@@ -8,11 +8,13 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
+from executive.policy import PolicyRule
 from perception.hierarchy import Relation
 from skills.scene import SceneSpec
 
-OP_FORMAT = "contact-executive/op/1"
+OP_FORMAT = "contact-executive/op/2"
 TASK_FORMAT = "contact-executive/task/1"
+SUBTREE_FORMAT = "contact-executive/subtree/1"
 
 
 @dataclass(frozen=True)
@@ -68,16 +70,23 @@ class TreeNodeSpec:
 
 @dataclass(frozen=True)
 class OpTemplate:
+    """An operation: its number and name, the contact change it makes, its roles, what the camera
+    checks, the policy loop's rule and parameters, and ``tree``, the attempt the loop repeats."""
+
     number: int
     name: str
     summary: str
     change: str
     roles: tuple[str, ...]
-    algorithm: str
+    policy: PolicyRule
     check: CheckSpec
     params: dict[str, ParamSpec]
     tree: TreeNodeSpec
     source: Source
+
+    @property
+    def algorithm(self) -> str:
+        return self.policy.name
 
 
 @dataclass(frozen=True)
@@ -92,7 +101,9 @@ class DeltaSpec:
 
 @dataclass(frozen=True)
 class StepSpec:
-    """An operation instance in a task: a template with roles bound to scene regions."""
+    """An operation instance in a task: a template with roles bound to scene regions.
+    theta_from: the id of an earlier step whose learnt Θ (and ε) this one starts from, instead
+    of its own Θ0 (``theta0: {from: ID}``; that step's Θ0 if it never ran)."""
 
     id: str
     template: OpTemplate
@@ -101,6 +112,54 @@ class StepSpec:
     recovery: str | None
     params: dict[str, Any]
     delta: DeltaSpec
+    source: Source
+    theta_from: str | None = None
+
+
+@dataclass(frozen=True)
+class ConditionSpec:
+    """``check:`` — an operation's check on its own, as a condition: SUCCESS when the camera
+    shows the operation's goal now, FAILURE otherwise (cannot tell included). No skill, no Θ;
+    params holds delta0_m."""
+
+    id: str
+    template: OpTemplate
+    bindings: dict[str, str]
+    params: dict[str, Any]
+    delta: DeltaSpec
+    source: Source
+
+
+@dataclass(frozen=True)
+class FallbackSpec:
+    """``fallback:`` — its items in order until one succeeds (py_trees' Selector, with memory)."""
+
+    id: str
+    items: tuple[Item, ...]
+    source: Source
+
+
+@dataclass(frozen=True)
+class ParallelSpec:
+    """``parallel:`` — its items ticked together (two arms at once); succeeds when all succeed
+    (``policy: all``) or when one does (``one``, the others then stopped). Its items use
+    different hands."""
+
+    id: str
+    policy: str
+    items: tuple[Item, ...]
+    source: Source
+
+
+@dataclass(frozen=True)
+class SubtreeSpec:
+    """``subtree:`` — the steps of a subtree file (executive.loader), ports bound and ids
+    prefixed with this call's id (``id/step``), run in sequence."""
+
+    id: str
+    file: str
+    ports: dict[str, str | float]
+    items: tuple[Item, ...]
     source: Source
 
 
@@ -111,14 +170,29 @@ class GroupSpec:
 
     id: str
     max_attempts: int
-    items: tuple[StepSpec | GroupSpec, ...]
+    items: tuple[Item, ...]
     source: Source
+
+
+Item = StepSpec | ConditionSpec | GroupSpec | FallbackSpec | ParallelSpec | SubtreeSpec
+COMPOSITES = (GroupSpec, FallbackSpec, ParallelSpec, SubtreeSpec)  # the items that hold items
+
+
+def all_items(items: tuple[Item, ...] | list[Item]) -> list[Item]:
+    """Every item, depth first in file order, composites before what they hold."""
+    found: list[Item] = []
+    for item in items:
+        found.append(item)
+        if isinstance(item, COMPOSITES):
+            found.extend(all_items(item.items))
+    return found
 
 
 @dataclass(frozen=True)
 class TaskSpec:
-    """steps: every operation instance in order (groups flattened); items: the same as written,
-    steps and groups, which is what the tree is built from."""
+    """steps: every operation instance in order (composites flattened); conditions: every
+    ``check:`` item; items: the task as written — steps, conditions and composites — which is
+    what the tree is built from."""
 
     name: str
     scene: str
@@ -128,5 +202,6 @@ class TaskSpec:
     steps: tuple[StepSpec, ...]
     source: Source
     includes: tuple[str, ...] = field(default=())
-    items: tuple[StepSpec | GroupSpec, ...] = field(default=())
+    items: tuple[Item, ...] = field(default=())
+    conditions: tuple[ConditionSpec, ...] = field(default=())
     scene_spec: SceneSpec | None = field(default=None, compare=False, repr=False)  # the scene file, read

@@ -36,7 +36,8 @@ class SkillContract:
     operation); theta: what Θ it takes (None: it takes none, as a recovery runs with its own
     defaults); held_before / held_after: what the moving hand must hold when the skill starts
     and holds when it ends (None: nothing asked, or it lets go); recovers: the skills it may run
-    before, as a step's ``recovery``."""
+    before, as a step's ``recovery``; hands: the hands it moves (a parallel's items each need
+    their own)."""
 
     name: str
     summary: str
@@ -45,6 +46,7 @@ class SkillContract:
     held_before: str | None = None
     held_after: str | None = None
     recovers: tuple[str, ...] = ()
+    hands: tuple[str, ...] = ()
 
     def describe(self) -> str:
         parts = [f"moves {self.moves}", self.theta.describe() if self.theta else "takes no Θ"]
@@ -54,4 +56,6 @@ class SkillContract:
             parts.append(f"ends holding {self.held_after}")
         if self.recovers:
             parts.append(f"recovery for {', '.join(self.recovers)}")
+        if self.hands:
+            parts.append(f"moves the {' and '.join(self.hands)} hand{'s' if len(self.hands) > 1 else ''}")
         return f"{self.name}: {self.summary} ({'; '.join(parts)})"

@@ -27,8 +27,9 @@ def wheel(tmp_path_factory) -> Path:
 def test_the_wheel_holds_the_templates_the_tasks_and_the_viewer(wheel):
     names = zipfile.ZipFile(wheel).namelist()
     assert sorted(n for n in names if n.startswith("trees/ops/")) == \
-        sorted(f"trees/ops/{p.name}" for p in (ROOT / "trees" / "ops").glob("*.yaml"))
-    assert {f"trees/tasks/{p.name}" for p in (ROOT / "trees" / "tasks").glob("*.yaml")} <= set(names)
+        sorted(str(p.relative_to(ROOT)) for p in (ROOT / "trees" / "ops").rglob("*.yaml"))
+    for folder in ("tasks", "subtrees", "scenes"):
+        assert {f"trees/{folder}/{p.name}" for p in (ROOT / "trees" / folder).glob("*.yaml")} <= set(names)
     assert "executive/web/view.html" in names and "trees/schemas/task.schema.json" in names
     assert {f"{package}/py.typed" for package in ("executive", "perception", "skills", "sims", "trees")} <= set(names)
 

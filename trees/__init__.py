@@ -8,6 +8,7 @@ DIRECTORY = Path(__file__).resolve().parent
 OPS_DIRECTORY = DIRECTORY / "ops"
 TASKS_DIRECTORY = DIRECTORY / "tasks"
 SCENES_DIRECTORY = DIRECTORY / "scenes"
+SUBTREES_DIRECTORY = DIRECTORY / "subtrees"
 SCHEMAS_DIRECTORY = DIRECTORY / "schemas"
 
 
@@ -19,3 +20,8 @@ def shipped_tasks() -> dict[str, Path]:
 def shipped_scenes() -> dict[str, Path]:
     """The shipped scenes by name (the file's stem): what a task's ``scene: NAME`` finds."""
     return {path.stem: path for path in sorted(SCENES_DIRECTORY.glob("*.yaml"))}
+
+
+def shipped_subtrees() -> dict[str, Path]:
+    """The shipped subtrees by name (the file's stem): what a task's ``subtree: {file: NAME}`` finds."""
+    return {path.stem: path for path in sorted(SUBTREES_DIRECTORY.glob("*.yaml"))}

@@ -63,9 +63,10 @@ class LibrarySkill:
         moved = params[self.moves]
         recovers = tuple(scene_name for scene_name, (library_name, _) in scene_skills.items()
                          if library_name in self.recovers)
+        hands = tuple(str(params[param.name]) for param in self.params if param.kind == "hand")
         return SkillContract(name, self.summary, moved, self.theta,
                              held_before=moved if self.held_before else None,
-                             held_after=moved if self.held_after else None, recovers=recovers)
+                             held_after=moved if self.held_after else None, recovers=recovers, hands=hands)
 
 
 def builtin_skills() -> dict[str, LibrarySkill]:

@@ -8,7 +8,8 @@ import py_trees
 import pytest
 from py_trees.common import Status
 
-from executive.behaviours import HierarchyCheck, RecoveryAction, SkillAction, step_blackboard
+from executive.behaviours import HierarchyCheck, RecoveryAction, SkillAction
+from executive.board import step_blackboard
 from executive.context import RunContext
 from executive.eye import Observation
 from executive.loader import load_op_templates
@@ -55,7 +56,7 @@ def scoop_step():
 def test_skill_runs_with_the_steps_theta_and_recovery_with_its_own_defaults():
     step, scene = scoop_step(), RecordingWorld()
     context = RunContext(world=scene, eye=None)
-    board = step_blackboard(py_trees.behaviours.Success(name="policy"), step, writes=("theta", "attempt"))
+    board = step_blackboard(py_trees.behaviours.Success(name="policy"), step.id, writes=("theta", "attempt"))
     board.theta, board.attempt = np.array([0.03, -0.02]), 2
     skill = SkillAction("scoop", step, context, "scoop")
     recovery = RecoveryAction("recover", step, context)
@@ -68,7 +69,7 @@ def test_skill_runs_with_the_steps_theta_and_recovery_with_its_own_defaults():
 
 def test_recovery_is_skipped_before_the_first_attempt():
     step, scene = scoop_step(), RecordingWorld()
-    board = step_blackboard(py_trees.behaviours.Success(name="policy"), step, writes=("attempt",))
+    board = step_blackboard(py_trees.behaviours.Success(name="policy"), step.id, writes=("attempt",))
     board.attempt = 1
     recovery = RecoveryAction("recover", step, RunContext(world=scene, eye=None))
     recovery.tick_once()

@@ -8,7 +8,7 @@ import py_trees
 import pytest
 from py_trees.common import Status
 
-from executive.behaviours import step_blackboard
+from executive.board import step_blackboard
 from executive.context import RunContext
 from executive.decorators import PolicyLoop
 from executive.loader import load_op_templates
@@ -29,7 +29,7 @@ class ScriptedAttempt(py_trees.behaviour.Behaviour):
     def __init__(self, step, script):
         super().__init__("scripted attempt")
         self.script = list(script)
-        self.blackboard = step_blackboard(self, step, writes=("relation", "delta_m", "delta_norm_m"))
+        self.blackboard = step_blackboard(self, step.id, writes=("relation", "delta_m", "delta_norm_m"))
         self.ticks_in_attempt = 0
 
     def initialise(self):
@@ -77,7 +77,7 @@ def test_alg1_updates_theta_by_each_delta_until_aligned():
     context = RunContext(world=FakeWorld(), eye=None)
     script = [(Relation.INDEPENDENT, [0.08], Status.FAILURE), (Relation.ONE_WAY_DOWN, [0.03], Status.FAILURE),
               (Relation.ONE_WAY_DOWN, [0.01], Status.SUCCESS)]
-    loop = PolicyLoop("loop", ScriptedAttempt(step, script), step, context, "alg1")
+    loop = PolicyLoop("loop", ScriptedAttempt(step, script), step, context)
     statuses = tick_until_done(loop, context)
     assert statuses == [Status.RUNNING] * 5 + [Status.SUCCESS]
     thetas = [(record["theta"], record.get("theta_next")) for record in loop.attempts]
@@ -90,7 +90,7 @@ def test_alg2_steps_theta_by_epsilon_the_way_the_state_says():
     context = RunContext(world=FakeWorld(), eye=None)
     script = [(Relation.ONE_WAY_DOWN, None, Status.FAILURE), (Relation.ONE_WAY_UP, None, Status.FAILURE),
               (Relation.MUTUAL, None, Status.SUCCESS)]
-    loop = PolicyLoop("loop", ScriptedAttempt(step, script), step, context, "alg2")
+    loop = PolicyLoop("loop", ScriptedAttempt(step, script), step, context)
     assert tick_until_done(loop, context)[-1] is Status.SUCCESS
     assert [(r["theta"], r["epsilon"]) for r in loop.attempts] == [([-6.0], 3.0), ([-3.0], 1.5), ([-4.5], 0.75)]
 
@@ -99,7 +99,7 @@ def test_loop_fails_when_attempts_run_out():
     step = make_step("scoop", max_attempts=3)
     context = RunContext(world=FakeWorld(), eye=None)
     script = [(Relation.INDEPENDENT, [0.05], Status.FAILURE)] * 4
-    loop = PolicyLoop("loop", ScriptedAttempt(step, script), step, context, "alg1")
+    loop = PolicyLoop("loop", ScriptedAttempt(step, script), step, context)
     assert tick_until_done(loop, context)[-1] is Status.FAILURE
     assert len(loop.attempts) == 3
     assert loop.attempts[-1]["outcome"] == "no attempts left (3)"
@@ -109,7 +109,7 @@ def test_loop_fails_on_simulated_time_not_wall_time():
     step = make_step("scoop", max_attempts=50, timeout_s=10.0)
     context = RunContext(world=FakeWorld(), eye=None)
     script = [(Relation.INDEPENDENT, [0.05], Status.FAILURE)] * 50
-    loop = PolicyLoop("loop", ScriptedAttempt(step, script), step, context, "alg1")
+    loop = PolicyLoop("loop", ScriptedAttempt(step, script), step, context)
     statuses = tick_until_done(loop, context, seconds_per_tick=2.0)
     assert statuses[-1] is Status.FAILURE
     assert "timed out after 10.0 s" in loop.attempts[-1]["outcome"]
@@ -120,7 +120,7 @@ def test_without_recovery_a_loop_makes_one_attempt():
     step = make_step("scoop", max_attempts=5)
     context = RunContext(world=FakeWorld(), eye=None, recovery=False)
     script = [(Relation.INDEPENDENT, [0.05], Status.FAILURE)] * 5
-    loop = PolicyLoop("loop", ScriptedAttempt(step, script), step, context, "alg1")
+    loop = PolicyLoop("loop", ScriptedAttempt(step, script), step, context)
     assert tick_until_done(loop, context)[-1] is Status.FAILURE
     assert len(loop.attempts) == 1
 
@@ -129,7 +129,7 @@ def test_an_open_loop_attempt_is_carried_on_not_reached():
     step = make_step("scoop", max_attempts=5)
     context = RunContext(world=FakeWorld(), eye=None, recovery=False, open_loop=True)
     loop = PolicyLoop("loop", ScriptedAttempt(step, [(Relation.INDEPENDENT, [0.05], Status.SUCCESS)]), step,
-                      context, "alg1")
+                      context)
     assert tick_until_done(loop, context)[-1] is Status.SUCCESS
     assert [a["outcome"] for a in loop.attempts] == ["carried on (open loop)"]
 
@@ -138,7 +138,7 @@ def test_a_failed_skill_repeats_with_the_same_theta():
     step = make_step("scoop", theta0=0.2, max_attempts=2)
     context = RunContext(world=FakeWorld(), eye=None)
     script = [(None, None, Status.FAILURE), (Relation.ONE_WAY_DOWN, [0.0], Status.SUCCESS)]
-    loop = PolicyLoop("loop", ScriptedAttempt(step, script), step, context, "alg1")
+    loop = PolicyLoop("loop", ScriptedAttempt(step, script), step, context)
     assert tick_until_done(loop, context)[-1] is Status.SUCCESS
     assert loop.attempts[0]["theta_next"] == [0.2]
 
@@ -151,7 +151,7 @@ def test_group_redoes_its_steps_and_their_loops_keep_what_they_learnt():
     context = RunContext(world=FakeWorld(), eye=None)
     script = [(Relation.INDEPENDENT, [0.05], Status.FAILURE), (Relation.INDEPENDENT, [0.02], Status.FAILURE),
               (Relation.ONE_WAY_DOWN, [0.0], Status.SUCCESS)]
-    loop = PolicyLoop("loop", ScriptedAttempt(step, script), step, context, "alg1")
+    loop = PolicyLoop("loop", ScriptedAttempt(step, script), step, context)
     group = GroupRetry("group", py_trees.composites.Sequence("steps", memory=True, children=[loop]),
                        GroupSpec(id="serve", max_attempts=2, items=(step,), source=Source("t", 1, 1)), context)
     statuses = tick_until_done(group, context)
@@ -168,7 +168,7 @@ def test_group_without_recovery_does_not_restart():
     step = make_step("scoop", max_attempts=2)
     context = RunContext(world=FakeWorld(), eye=None, recovery=False)
     script = [(Relation.INDEPENDENT, [0.05], Status.FAILURE)] * 4
-    loop = PolicyLoop("loop", ScriptedAttempt(step, script), step, context, "alg1")
+    loop = PolicyLoop("loop", ScriptedAttempt(step, script), step, context)
     group = GroupRetry("group", py_trees.composites.Sequence("steps", memory=True, children=[loop]),
                        GroupSpec(id="serve", max_attempts=3, items=(step,), source=Source("t", 1, 1)), context)
     assert tick_until_done(group, context)[-1] is Status.FAILURE
@@ -194,7 +194,7 @@ def test_a_miss_the_camera_could_not_tell_leaves_theta_and_epsilon_as_they_were(
     context = RunContext(world=FakeWorld(), eye=None)
     script = [(None, None, Status.FAILURE), (Relation.ONE_WAY_DOWN, None, Status.FAILURE),
               (Relation.MUTUAL, None, Status.SUCCESS)]
-    loop = PolicyLoop("loop", CannotTellAttempt(step, script), step, context, "alg2")
+    loop = PolicyLoop("loop", CannotTellAttempt(step, script), step, context)
     assert tick_until_done(loop, context)[-1] is Status.SUCCESS
     first, second, _ = loop.attempts
     assert first["relation"] == "cannot_tell" and first["cannot_tell"] == "lid's region is lost"

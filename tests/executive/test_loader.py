@@ -11,6 +11,7 @@ from executive.context import RunContext
 from executive.errors import TaskFileError
 from executive.loader import OPS_DIRECTORY, load_op_template, load_op_templates, load_task
 from executive.specs import Source
+from perception.hierarchy import Relation
 
 TREES = Path(__file__).resolve().parents[2] / "trees"
 TASKS = sorted((TREES / "tasks").glob("*.yaml"))
@@ -119,20 +120,55 @@ def test_include_splices_the_other_tasks_steps(tmp_path):
     assert [step.id for step in task.steps] == ["scoop", "lift"]
 
 
+def shipped_template_in(tmp_path: Path, name: str, old: str = "", new: str = "") -> Path:
+    """A shipped template copied to tmp_path (extending the shipped bases), ``old`` replaced."""
+    text = (OPS_DIRECTORY / name).read_text().replace("extends: bases/", f"extends: {OPS_DIRECTORY}/bases/")
+    path = tmp_path / name
+    path.write_text(text.replace(old, new))
+    return path
+
+
 def test_template_with_an_unknown_node_type_names_the_registry(tmp_path):
-    text = (OPS_DIRECTORY / "op5_scoop.yaml").read_text().replace("- check: {}", "- verify: {}")
-    path = tmp_path / "op5.yaml"
-    path.write_text(text)
-    with pytest.raises(TaskFileError, match="unknown node type 'verify'.*valid: alg1, alg2, check"):
+    path = shipped_template_in(tmp_path, "op4_lift.yaml", "- look: {}", "- verify: {}")
+    with pytest.raises(TaskFileError, match="unknown node type 'verify'; valid: check, look, recovery, sequence"):
         load_op_template(path)
 
 
-def test_template_with_the_wrong_algorithm_for_its_op(tmp_path):
-    text = (OPS_DIRECTORY / "op7_insert.yaml").read_text().replace("algorithm: alg2", "algorithm: alg1")
-    path = tmp_path / "op7.yaml"
-    path.write_text(text)
-    with pytest.raises(TaskFileError, match="Op.7 uses alg2"):
+def test_a_template_gets_what_it_extends_changed_per_field():
+    insert = load_op_templates()["insert"]
+    assert insert.algorithm == "alg2" and insert.params["theta0"].default == -6.0
+    assert insert.params["theta0"].description.startswith("Θ0: the skill's policy parameter")  # from alg1's base
+    assert insert.params["delta0_m"].default == 0.015 and "epsilon0" in insert.params
+    assert [node.kind for node in insert.tree.children] == ["recovery", "skill", "check"]
+
+
+def test_an_algorithm_needs_its_parameters(tmp_path):
+    path = shipped_template_in(tmp_path, "op1_cover.yaml", "extends: ", "algorithm: alg2\nextends: ")
+    with pytest.raises(TaskFileError, match="alg2 needs parameter 'epsilon0'"):
         load_op_template(path)
+
+
+def test_an_op1_template_is_told_what_changed(tmp_path):
+    path = shipped_template_in(tmp_path, "op1_cover.yaml", "contact-executive/op/2", "contact-executive/op/1")
+    with pytest.raises(TaskFileError, match="names the loop in 'algorithm' and gives the child as 'attempt'"):
+        load_op_template(path)
+
+
+def test_a_ninth_operation_is_one_file(tmp_path):
+    for path in OPS_DIRECTORY.glob("*.yaml"):
+        shipped_template_in(tmp_path, path.name)
+    (tmp_path / "op9_stack.yaml").write_text((tmp_path / "op1_cover.yaml").read_text()
+                                             .replace("op: 1", "op: 9").replace("name: cover", "name: stack"))
+    templates = load_op_templates(tmp_path)
+    assert sorted(t.number for t in templates.values()) == list(range(1, 10))
+    assert templates["stack"].algorithm == "alg1" and templates["stack"].check.expect is Relation.ONE_WAY_UP
+
+
+def test_two_templates_with_one_number_are_refused(tmp_path):
+    shipped_template_in(tmp_path, "op1_cover.yaml")
+    shipped_template_in(tmp_path, "op2_uncover.yaml", "op: 2", "op: 1")
+    with pytest.raises(TaskFileError, match="operation number 1 is taken"):
+        load_op_templates(tmp_path)
 
 
 def test_a_step_can_merge_another_steps_params_and_override_some(tmp_path):

@@ -5,6 +5,7 @@ import re
 from pathlib import Path
 
 import py_trees
+import yaml
 
 from executive.errors import TaskFileError
 from executive.loader import load_task
@@ -44,6 +45,54 @@ def test_worked_example_runs_with_one_corrected_aim(tmp_path):
 def test_the_mistake_shown_in_the_readme_gets_the_message_shown(tmp_path):
     path = tmp_path / "lid_on_and_off.yaml"
     path.write_text(worked_example().replace("skill: place_lid", "skill: place_lidd"))
+    try:
+        load_task(path)
+    except TaskFileError as error:
+        message = str(error).replace(str(tmp_path) + "/", "")
+    assert message in README.read_text()
+
+
+def test_the_readme_shows_the_shipped_subtree_and_the_task_that_calls_it():
+    trees = README.parent / "trees"
+    assert yaml.safe_load(worked_example("subtree-example")) == \
+        yaml.safe_load((trees / "subtrees" / "place_unless_there.yaml").read_text())
+    shipped = yaml.safe_load((trees / "tasks" / "notebook_back_on_tray.yaml").read_text())
+    assert yaml.safe_load(worked_example("subtree-task")) == shipped
+
+
+def test_the_subtree_task_places_twice_the_second_time_from_what_the_first_learnt(tmp_path):
+    """Seed 1: the tray 1.2 cm off; the first placing corrects its aim once, the second starts
+    from that aim and hits at once. The tree shown in the README is this run's."""
+    py_trees.blackboard.Blackboard.clear()
+    result = run_task(load_task("notebook_back_on_tray"), RunOptions(seed=1, out_dir=tmp_path / "run",
+                                                                     save_frames=False))
+    assert result.status == "success" and result.success_ground_truth
+    places = {step: [a for a in result.attempts if a["step"] == step] for step in ("first/place", "again/place")}
+    assert [a["outcome"] for a in places["first/place"]] == ["retry", "goal reached"]
+    assert [a["outcome"] for a in places["again/place"]] == ["goal reached"]
+    assert places["again/place"][0]["theta"] == places["first/place"][-1]["theta"]
+    conditions = [c for c in result.checks if c["step"].endswith("there_already")]
+    assert [c["step"] for c in conditions if not c["looking_again"]] == ["first/there_already", "again/there_already"]
+    assert not any(c["goal_met"] for c in conditions)
+
+
+def test_the_parallel_example_places_both_soaps_at_once(tmp_path):
+    (tmp_path / "two_soaps.yaml").write_text(worked_example("parallel-scene"))
+    path = tmp_path / "both_soaps.yaml"
+    path.write_text(worked_example("parallel-task"))
+    py_trees.blackboard.Blackboard.clear()
+    result = run_task(load_task(path), RunOptions(seed=0, out_dir=tmp_path / "run", save_frames=False))
+    assert result.status == "success" and result.success_ground_truth
+    (left,), (right,) = ([a for a in result.attempts if a["step"] == hand] for hand in ("left", "right"))
+    # Together, not one after the other: both placings end within 0.2 s, in the time of one.
+    assert abs(left["time_s"] - right["time_s"]) < 0.2 and result.time_s < 1.2 * max(left["time_s"], right["time_s"])
+
+
+def test_a_parallel_on_one_hand_gets_the_message_shown(tmp_path):
+    (tmp_path / "two_soaps.yaml").write_text(worked_example("parallel-scene").replace(
+        "right_put: {skill: place_on, hand: right", "right_put: {skill: place_on, hand: left"))
+    path = tmp_path / "both_soaps.yaml"
+    path.write_text(worked_example("parallel-task"))
     try:
         load_task(path)
     except TaskFileError as error:

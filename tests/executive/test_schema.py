@@ -13,8 +13,10 @@ from executive.schema import _object, schema_texts
 from trees import SCHEMAS_DIRECTORY
 
 ROOT = Path(__file__).resolve().parents[2]
-SHIPPED = {"task": sorted((ROOT / "trees" / "tasks").glob("*.yaml")),
-           "op": sorted((ROOT / "trees" / "ops").glob("*.yaml"))}
+TREES = ROOT / "trees"
+# Each kind of shipped file: its schema and where the files are.
+SHIPPED = {"task": ("task", TREES / "tasks"), "op": ("op", TREES / "ops"), "op base": ("op", TREES / "ops" / "bases"),
+           "subtree": ("subtree", TREES / "subtrees")}
 
 
 def validator(kind: str) -> jsonschema.Draft7Validator:
@@ -31,10 +33,14 @@ def test_committed_schemas_are_what_the_loader_generates():
 
 @pytest.mark.parametrize("kind", SHIPPED)
 def test_every_shipped_file_names_its_schema_and_passes_it(kind):
-    check = validator(kind)
-    for path in SHIPPED[kind]:
+    schema, folder = SHIPPED[kind]
+    check = validator(schema)
+    paths = sorted(folder.glob("*.yaml"))
+    assert paths
+    for path in paths:
         first_line = path.read_text(encoding="utf-8").splitlines()[0]
-        assert first_line == f"# yaml-language-server: $schema=../schemas/{kind}.schema.json", path
+        relative = Path(*[".."] * len(folder.relative_to(TREES).parts), "schemas", f"{schema}.schema.json")
+        assert first_line == f"# yaml-language-server: $schema={relative}", path
         assert list(check.iter_errors(yaml.safe_load(path.read_text(encoding="utf-8")))) == [], path
 
 

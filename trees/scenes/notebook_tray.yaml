@@ -29,6 +29,8 @@ objects:
     texture: textures/notebook_cover.png
     pose: {position_m: [0.25, -0.2, 0.12]}
     held: {hand: right}        # at its centre, the tool pointing down
+places:
+  aside: [0.30, -0.22, 0.0]   # where taking it off the tray sets it down
 regions:
   notebook: notebook
   tray: tray
@@ -36,6 +38,8 @@ regions:
 skills:
   put_on_tray: {skill: place_on, hand: right, object: notebook, onto: tray, rest_height_m: 0.014,
                 retreat_m: [0.0, -0.15, 0.15]}    # out of the camera's way: the hand would hide the notebook
+  take_off_tray: {skill: take_off, hand: right, object: notebook, to: aside, rest_height_m: 0.009,
+                  retreat_m: [0.0, -0.15, 0.15]}
 truths:
   notebook_on_tray:           # flat inside the tray, on its floor
     all:
