@@ -46,7 +46,7 @@ SCENE_KEYS = Keys(("format", "scene", "description", "objects", "regions", "skil
 PHYSICS_KEYS = Keys((), ("physics_rate_hz", "control_rate_hz", "solver_iterations"))
 CAMERA_KEYS = Keys((), ("width_px", "height_px", "fov_vertical_deg", "eye_m", "target_m", "up_world"))
 ARM_KEYS = Keys((), ("mount_m", "yaw_deg", "grip_force_n"))
-OBJECT_KEYS = ("part", "pose", "held", "surface", "texture")  # and the part's own fields
+OBJECT_KEYS = ("part", "pose", "held", "surface", "texture", "link_rgba")  # and the part's own fields
 POSE_KEYS = Keys((), ("position_m", "offset_m", "rpy_deg", "pivot_m", "relative_to"))
 GRIP_KEYS = Keys(("hand",), ("anchor", "position_m", "rpy_deg", "offset_m", "along_m"))
 SURFACE_KEYS = ("lateral_friction", "spinning_friction", "rolling_friction", "restitution")
@@ -271,7 +271,24 @@ def _object(name: str, node: Located, path: Path, part_kinds: Mapping[str, PartK
         if not texture.is_file():
             raise fields["texture"].error(f"{name}.texture: no such file {texture} (relative to the scene file)")
         texture = texture.resolve()
-    return ObjectSpec(name, kind.name, values, pose, held, surface, texture)
+    link_rgba = _link_colours(fields["link_rgba"], name) if "link_rgba" in fields else ()
+    return ObjectSpec(name, kind.name, values, pose, held, surface, texture, link_rgba)
+
+
+def _link_colours(node: Located, name: str) -> tuple[tuple[float, float, float, float] | None, ...]:
+    """``link_rgba: [BASE, LINK0, …]``, each an RGBA in [0, 1] or null (the link's own)."""
+    if not isinstance(node.value, list) or not node.value:
+        raise node.error(f"{name}.link_rgba must be a list of colours, the base's first (null keeps a link's own)")
+    colours: list[tuple[float, float, float, float] | None] = []
+    for index, item in enumerate(node.value):
+        if item.value is None:
+            colours.append(None)
+            continue
+        if not isinstance(item.value, list) or len(item.value) != 4:
+            raise item.error(f"{name}.link_rgba[{index}] must be an RGBA: four numbers in [0, 1], or null")
+        red, green, blue, alpha = (float(number(part, f"{name}.link_rgba[{index}]", 0.0, 1.0)) for part in item.value)
+        colours.append((red, green, blue, alpha))
+    return tuple(colours)
 
 
 def _pose(node: Located, name: str, draws: Mapping[str, Draw], earlier: list[str]) -> PoseSpec:

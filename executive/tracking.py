@@ -28,6 +28,11 @@ from skills.world import World
 # Fewer samples than the tracker's defaults: checks need a region every 0.2 s, and the
 # simulator's render already costs ~65 ms a frame.
 EXECUTIVE_TRACKER = TrackerParams(max_points=160)
+# Where a hand lets go of an object, this share of its particles is put where the hand, by its
+# encoders and the grip as the robot believes it, set the object down: carried under the hand,
+# the object is mostly out of sight, and the particles that stayed where it was taken from can
+# explain its absence there as "covered" (the notebook's region left on the tray it was taken off).
+RELEASE_PROPOSAL_SHARE = 0.5
 # What no hand holds moves only when pushed: a twentieth of the noise keeps it from wandering
 # under what covers it (the pot under the lid: at a quarter it drifted 4 px in 14 s).
 RESTING_TRACKER = replace(EXECUTIVE_TRACKER, translation_sigma_m=(0.0001, 0.0001, 0.00003),
@@ -152,6 +157,9 @@ class RegionTracking:
             motion = None
             if obj in hands and obj in self._tool_poses:
                 motion = hands[obj] @ np.linalg.inv(self._tool_poses[obj])
+            elif obj in self._tool_poses:  # let go since the last frame, where the hand was then
+                grip = self.world.knowledge.transforms_object_to_tool[obj]
+                tracker.propose(self._tool_poses[obj] @ grip, RELEASE_PROPOSAL_SHARE)
             tracker.step(image, motion, hidden.get(name))
         in_hand = [name for name in planar if self.regions[name][0] in hands]
         for name, follower in self.followers.items():

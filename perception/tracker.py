@@ -210,6 +210,17 @@ class PlanarTracker:
         self.estimate = self._estimate_view(mean, best, effective, spread, float(np.mean(seen)))
         return self.estimate
 
+    def propose(self, pose: np.ndarray, share: float) -> None:
+        """Put ``share`` of the particles (drawn at random; their weights are even after
+        resampling) at ``pose`` (4x4, object to world), held firm: a hypothesis from outside the
+        image — where the robot's hand, by its encoders, has just set the object down — that
+        the next frames weigh against the others."""
+        if not 0.0 <= share <= 1.0:
+            raise ValueError(f"share is a fraction of the particles, in [0, 1]; got {share}")
+        chosen = self.rng.random(len(self.particles)) < share
+        self.particles[chosen] = np.asarray(pose, float)
+        self.follow_share[chosen] = 1.0
+
     # --- internals -----------------------------------------------------------------------------
     def _colour_tolerance(self, image: np.ndarray) -> float:
         """L1 within which a pixel has the target's colour: the set tolerance, or half the distance

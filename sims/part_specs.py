@@ -8,6 +8,7 @@ without unit.
 
 from __future__ import annotations
 
+import importlib.metadata
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field, fields
@@ -222,13 +223,17 @@ def lid_knob(spec: LidSpec) -> Anchor:
 
 @dataclass(frozen=True)
 class PartType:
-    """A part kind: its spec's dataclass, what its pose places, and its anchors (name → the
-    anchor from its spec: position in the part's frame and the axis a grip slides along)."""
+    """A part kind: its spec's dataclass, what its pose places, its anchors (name → the anchor
+    from its spec: position in the part's frame and the axis a grip slides along), the fields
+    that name files, and — for a kind from a package — ``build(client, spec, position,
+    orientation_xyzw) → body id`` (the built-in kinds' builders are sims.parts.BUILDERS). A
+    package's builder imports PyBullet inside itself, so scene files validate without it."""
 
     spec: type
     summary: str
     anchors: dict[str, Callable] = field(default_factory=dict)
     files: tuple[str, ...] = ()
+    build: Callable[..., int] | None = None
 
     def kind(self, name: str) -> PartKind:
         return PartKind(name, self.summary, {each.name: each.default for each in fields(self.spec)},
@@ -258,5 +263,26 @@ PART_TYPES: dict[str, PartType] = {
 }
 
 
+ENTRY_POINT_GROUP = "contact_executive.parts"
+
+
+def part_types() -> dict[str, PartType]:
+    """The built-in part kinds and those installed packages expose through the
+    ``contact_executive.parts`` entry-point group (the entry point's name is the kind's; each
+    names a PartType with its ``build``; built-in kinds cannot be replaced)."""
+    found = dict(PART_TYPES)
+    for point in importlib.metadata.entry_points(group=ENTRY_POINT_GROUP):
+        part = point.load()
+        if not isinstance(part, PartType) or part.build is None:
+            raise TypeError(f"entry point {point.name!r} ({point.value}) is not a PartType with a build function")
+        found.setdefault(point.name, part)
+    return found
+
+
+def part_type(name: str) -> PartType:
+    """One part kind by name (built in, else from a package)."""
+    return PART_TYPES[name] if name in PART_TYPES else part_types()[name]
+
+
 def part_kinds() -> dict[str, PartKind]:
-    return {name: part.kind(name) for name, part in PART_TYPES.items()}
+    return {name: part.kind(name) for name, part in part_types().items()}

@@ -24,7 +24,7 @@ import pybullet
 from perception.hierarchy import ObjectView, Relation
 from sims.camera import CameraSpec
 from sims.panda import GraspSpec, quaternion_xyzw
-from sims.part_specs import PART_TYPES
+from sims.part_specs import part_type
 from sims.parts import BUILDERS, apply_surface, apply_texture
 from sims.station import PhysicsSpec, Station, StationSpec, mount
 from skills.frames import rotation_rpy_deg, transform
@@ -45,7 +45,7 @@ def _padded(offset: np.ndarray | float) -> np.ndarray:
 
 def part_spec(spec: ObjectSpec, draws: Mapping[str, Any], scene: SceneSpec):
     """The object's part spec with its draws filled in and its files resolved."""
-    part = PART_TYPES[spec.part]
+    part = part_type(spec.part)
     values: dict[str, Any] = {}
     for name, value in spec.fields.items():
         if name in part.files:
@@ -63,7 +63,7 @@ def part_spec(spec: ObjectSpec, draws: Mapping[str, Any], scene: SceneSpec):
 
 def known_fields(spec: ObjectSpec) -> dict[str, Any]:
     """What the robot knows of a part: its declared fields that are not drawn, and the defaults."""
-    part = PART_TYPES[spec.part]
+    part = part_type(spec.part)
     known = {field.name: field.default for field in fields(part.spec)}
     for name, value in spec.fields.items():
         if nominal(value) is None:
@@ -75,7 +75,7 @@ def known_fields(spec: ObjectSpec) -> dict[str, Any]:
 
 
 def _nominal_part(spec: ObjectSpec):
-    part = PART_TYPES[spec.part]
+    part = part_type(spec.part)
     known = known_fields(spec)
     return part.spec(**{field.name: known.get(field.name, field.default) for field in fields(part.spec)})
 
@@ -84,7 +84,7 @@ def grip_in_object(grip: GripSpec, kind: str, part, draws: Mapping[str, Any] | N
     """The tool frame in the object's frame (``part``: its spec, of part ``kind``): the anchor,
     its position and turn, and (with draws) its drawn offset and shift along the anchor; without
     draws, as the robot believes it."""
-    anchor, axis = PART_TYPES[kind].anchors[grip.anchor](part) if grip.anchor else (np.zeros(3), np.zeros(3))
+    anchor, axis = part_type(kind).anchors[grip.anchor](part) if grip.anchor else (np.zeros(3), np.zeros(3))
     position = anchor + np.asarray(resolve(grip.position_m, {}), float)
     if draws is not None and grip.offset_m is not None:
         position = position + _padded(resolve(grip.offset_m, draws))
@@ -134,10 +134,13 @@ class PyBulletWorld:
             positions[spec.name], nominal_positions[spec.name] = position, known
             poses[spec.name] = transform(position, rotation)
             start = (0.0, 0.0, 1.0) if spec.held is not None else tuple(position)
-            body = BUILDERS[spec.part](client, part, start, quaternion_xyzw(rotation))
+            build = BUILDERS.get(spec.part) or part_type(spec.part).build
+            assert build is not None, "a part kind from a package has its build (sims.part_specs.part_types)"
+            body = build(client, part, start, quaternion_xyzw(rotation))
             apply_surface(client, body, **{key: float(resolve(value, draws)) for key, value in spec.surface.items()})
             if spec.texture is not None:
                 apply_texture(client, body, spec.texture)
+            _colour_links(client, body, spec)
             self.station.add_object(spec.name, body)
         places = {name: np.asarray(position, float) for name, position in scene.places.items()}
         for name, declared in nominal_positions.items():
@@ -299,6 +302,17 @@ def _put_in_hand(station: Station, hand: str, object_name: str, transform_object
                               f"held (held.anchor, held.position_m, held.rpy_deg): it must lie between them, at most "
                               f"8 cm across their closing axis (the tool's y); move or turn the grip")
     return reached
+
+
+def _colour_links(client: int, body: int, spec: ObjectSpec) -> None:
+    """The object's ``link_rgba``, the base's first; more colours than the part has links is an error."""
+    links = pybullet.getNumJoints(body, physicsClientId=client) + 1
+    if len(spec.link_rgba) > links:
+        raise SceneBuildError(f"{spec.name}.link_rgba gives {len(spec.link_rgba)} colours; a {spec.part} as built "
+                              f"here has {links} link(s), the base and {links - 1} more")
+    for link, rgba in enumerate(spec.link_rgba, start=-1):
+        if rgba is not None:
+            pybullet.changeVisualShape(body, link, rgbaColor=rgba, physicsClientId=client)
 
 
 class SceneBuildError(Exception):

@@ -124,7 +124,8 @@ class ObjectSpec:
     """One object: its part kind with the kind's fields, where it lies, what holds it.
     surface: lateral/spinning/rolling friction and restitution applied over the part's own;
     texture: an image file wrapped on every link; files: paths a part reads (urdf, mesh),
-    resolved against the scene file."""
+    resolved against the scene file; link_rgba: a colour (RGBA in [0, 1]) per link, the base's
+    first, then links 0, 1, … (as regions count them; None keeps a link's own)."""
 
     name: str
     part: str
@@ -133,6 +134,7 @@ class ObjectSpec:
     held: GripSpec | None = None
     surface: dict[str, Value] = field(default_factory=dict)
     texture: Path | None = None
+    link_rgba: tuple[tuple[float, float, float, float] | None, ...] = ()
 
 
 @dataclass(frozen=True)

@@ -54,6 +54,8 @@ MISTAKES = {
     "a region of no object": ("  dish: dish\n", "  dish: plate\n", "plate", "unknown object of region 'dish' 'plate'"),
     "an unknown predicate": ("{contact: [soap, dish]}", "{touching: [soap, dish]}", "{touching",
                              "a predicate names one kind"),
+    "a colour of three numbers": ("held: {hand: right}", "held: {hand: right}\n    link_rgba: [[1, 0, 0]]", "[1, 0, 0]",
+                                  "soap.link_rgba[0] must be an RGBA: four numbers in [0, 1], or null"),
     "a drawn grip the robot would have to know": (
         "held: {hand: right}", "held: {hand: right, position_m: [$dish_offset, 0, 0]}", "[$dish_offset, 0, 0]",
         "cannot be drawn; put the drawn part in offset_m"),

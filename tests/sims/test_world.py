@@ -87,3 +87,40 @@ def test_the_same_seed_draws_the_same_scene_and_another_seed_another(scene_file)
     finally:
         for _, evaluation, _ in firsts:
             evaluation.close()
+
+
+LID_SCENE = """\
+format: contact-executive/scene/1
+scene: coloured
+description: a lid coloured per link
+objects:
+  lid:
+    part: lid
+    link_rgba: [[0.8, 0.2, 0.2, 1.0], [0.1, 0.1, 0.9, 1.0]]   # the disc red, the knob blue
+    pose: {position_m: [0.3, 0.0, 0.0]}
+regions:
+  lid: lid
+skills:
+  put: {skill: place_on, hand: right, object: lid, onto: lid, rest_height_m: 0.03}
+truths:
+  lid_down: {below: lid, z_m: 0.05}
+"""
+
+
+def test_each_link_takes_the_colour_the_scene_gives_it(tmp_path):
+    path = tmp_path / "coloured.yaml"
+    path.write_text(LID_SCENE)
+    world, evaluation, _ = build_world(read_scene(path), 0)
+    try:
+        client, lid = world.station.client_id, world.station.body("lid")
+        colours = {shape[1]: shape[7] for shape in pybullet.getVisualShapeData(lid, physicsClientId=client)}
+        assert colours[-1] == pytest.approx((0.8, 0.2, 0.2, 1.0)) and colours[0] == pytest.approx((0.1, 0.1, 0.9, 1.0))
+    finally:
+        evaluation.close()
+
+
+def test_more_colours_than_the_part_has_links_is_refused_when_built(tmp_path):
+    path = tmp_path / "coloured.yaml"
+    path.write_text(LID_SCENE.replace("[0.1, 0.1, 0.9, 1.0]]", "[0.1, 0.1, 0.9, 1.0], null, [0, 0, 0, 1]]"))
+    with pytest.raises(Exception, match="lid.link_rgba gives 4 colours; a lid as built here has 2 link"):
+        build_world(read_scene(path), 0)

@@ -30,7 +30,7 @@ objects:
     pose: {position_m: [0.25, -0.2, 0.12]}
     held: {hand: right}        # at its centre, the tool pointing down
 places:
-  aside: [0.30, -0.22, 0.0]   # where taking it off the tray sets it down
+  aside: [0.30, -0.15, 0.0]   # where taking it off the tray sets it down, in the camera's view
 regions:
   notebook: notebook
   tray: tray

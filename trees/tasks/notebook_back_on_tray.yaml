@@ -18,7 +18,7 @@ steps:
     bind: {A: notebook, B: tray, C: table}
     skill: take_off_tray
     delta: {plane_z_m: 0.02, components: [x, y]}
-    params: {theta0: [0.0, 0.0], eta: 0.0, delta0_m: 0.12, max_attempts: 2}
+    params: {theta0: [0.0, 0.0], eta: 0.0, delta0_m: 0.09, max_attempts: 2}   # apart: centres farther than the half-widths
   - subtree:
       file: place_unless_there
       id: again
