@@ -17,6 +17,8 @@ from executive.specs import DeltaSpec, Source, StepSpec
 from perception.hierarchy import Relation
 from skills.skill import SkillFeedback, SkillStatus
 
+pytestmark = pytest.mark.usefixtures("clean_blackboard")
+
 
 class OneTickSkill:
     def start(self):
@@ -37,12 +39,6 @@ class RecordingWorld:
         self.calls.append((name, theta))
         return OneTickSkill()
 
-
-@pytest.fixture(autouse=True)
-def clean_blackboard():
-    py_trees.blackboard.Blackboard.clear()
-    yield
-    py_trees.blackboard.Blackboard.clear()
 
 
 def scoop_step():

@@ -7,12 +7,8 @@ import pytest
 from executive.board import STEP_KEYS, logged_values, step_blackboard
 from executive.btlog import tree_xml
 
+pytestmark = pytest.mark.usefixtures("clean_blackboard")
 
-@pytest.fixture(autouse=True)
-def clean_blackboard():
-    py_trees.blackboard.Blackboard.clear()
-    yield
-    py_trees.blackboard.Blackboard.clear()
 
 
 def test_an_undeclared_key_is_refused_naming_the_declared_ones():

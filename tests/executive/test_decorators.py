@@ -1,7 +1,7 @@
 """The policy loops ticked with scripted children, as py_trees' own tests tick theirs: status
 tick by tick, Θ and ε after every attempt, the bound on attempts, the sim-time timeout."""
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import py_trees
@@ -12,8 +12,11 @@ from executive.board import step_blackboard
 from executive.context import RunContext
 from executive.decorators import PolicyLoop
 from executive.loader import load_op_templates
+from executive.policy import PolicyRule, policy_rules
 from executive.specs import DeltaSpec, Source, StepSpec
 from perception.hierarchy import Relation
+
+pytestmark = pytest.mark.usefixtures("clean_blackboard")
 
 
 @dataclass
@@ -45,12 +48,6 @@ class ScriptedAttempt(py_trees.behaviour.Behaviour):
         self.blackboard.delta_norm_m = None if delta is None else float(np.linalg.norm(delta))
         return status
 
-
-@pytest.fixture(autouse=True)
-def clean_blackboard():
-    py_trees.blackboard.Blackboard.clear()
-    yield
-    py_trees.blackboard.Blackboard.clear()
 
 
 def make_step(op_name, **params):
@@ -200,3 +197,24 @@ def test_a_miss_the_camera_could_not_tell_leaves_theta_and_epsilon_as_they_were(
     assert first["relation"] == "cannot_tell" and first["cannot_tell"] == "lid's region is lost"
     assert (first["theta_next"], first["epsilon_next"]) == ([-6.0], 3.0)  # nothing learnt from it
     assert (second["theta"], second["theta_next"], second["epsilon_next"]) == ([-6.0], [-3.0], 1.5)
+
+
+def test_a_policy_loop_runs_whatever_rule_its_template_names():
+    """The update is the template's PolicyRule (a strategy): a rule of one's own — here one that
+    halves Θ after every miss — drives the same loop as Alg. 1 and Alg. 2."""
+    halve = PolicyRule("halve", "Θ ← Θ / 2 after a miss", (), 0,
+                       lambda theta, epsilon, relation, delta, params: (theta / 2, epsilon))
+    step = make_step("scoop", theta0=0.08, max_attempts=3)
+    step = replace(step, template=replace(step.template, policy=halve))
+    context = RunContext(world=FakeWorld(), eye=None)
+    script = [(Relation.INDEPENDENT, [0.05], Status.FAILURE)] * 2 + [(Relation.ONE_WAY_DOWN, [0.0], Status.SUCCESS)]
+    loop = PolicyLoop("loop", ScriptedAttempt(step, script), step, context)
+    assert tick_until_done(loop, context)[-1] is Status.SUCCESS
+    assert [a["theta"] for a in loop.attempts] == [[0.08], [0.04], [0.02]] and loop.ports["algorithm"] == "halve"
+
+
+def test_the_shipped_rules_are_alg1_and_alg2_and_their_parameters_are_the_templates_own():
+    rules = policy_rules()
+    assert {"alg1", "alg2"} <= set(rules) and rules["alg2"].extra_theta == 1
+    for template in load_op_templates().values():
+        assert set(template.params) == set(template.policy.all_params)

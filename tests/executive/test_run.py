@@ -108,6 +108,19 @@ def test_tracked_regions_carry_the_folder_task_to_the_goal(tmp_path):
     assert all(check["relation"] == check["ground_truth"]["relation"] for check in result.checks)
 
 
+def test_an_open_loop_run_carries_on_past_a_miss_and_vouches_for_nothing(tmp_path):
+    """The paper's baseline: on seed 0 the first bend leaves the file under the folder; open
+    loop, the check sees it, logs it, and the run goes on — to `unverified`, not success."""
+    py_trees.blackboard.Blackboard.clear()
+    result = run_task(load_task("file_into_folder"), RunOptions(seed=0, out_dir=tmp_path / "run", open_loop=True,
+                                                                save_frames=False))
+    assert result.status == "unverified" and not result.success_ground_truth
+    assert [(c["relation"], c["goal_met"]) for c in result.checks] == [("one_way_down", False)]
+    assert [a["outcome"] for a in result.attempts] == ["carried on (open loop)"]
+    header = json.loads(result.log_path.read_text().splitlines()[0])
+    assert header["open_loop"] is True and header["recovery"] is False
+
+
 def test_inspect_at_a_tick_lists_only_the_attempts_made_by_then(lid_run):
     first_attempt_ends = next(line["tick"] for line in map(json.loads, lid_run.log_path.read_text().splitlines())
                               if line["type"] == "tick" and any(e["event"] == "attempt" for e in line["events"]))

@@ -16,6 +16,8 @@ from executive.errors import TaskFileError
 from executive.loader import load_task
 from executive.specs import ConditionSpec, FallbackSpec, ParallelSpec, SubtreeSpec
 
+pytestmark = pytest.mark.usefixtures("clean_blackboard")
+
 HEADER = ("format: contact-executive/task/1\ntask: t\nscene: notebook_tray\nsuccess: notebook_on_tray\n"
           "steps:\n")
 PLACE = """op: cover
@@ -71,12 +73,6 @@ def error_of(path: Path) -> TaskFileError:
         load_task(path)
     return caught.value
 
-
-@pytest.fixture(autouse=True)
-def clean_blackboard():
-    py_trees.blackboard.Blackboard.clear()
-    yield
-    py_trees.blackboard.Blackboard.clear()
 
 
 def test_a_fallback_holds_a_condition_then_a_step_and_builds_a_selector(tmp_path):

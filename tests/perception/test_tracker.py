@@ -185,3 +185,31 @@ def test_a_sheet_gone_from_the_frame_is_seen_and_explains_nothing_while_a_hidden
     assert here.seen_share == gone.seen_share == 1.0
     assert here.likelihood > 0.5 and gone.likelihood < 0.05
     assert tracker.step(image, None, np.ones_like(mask)).seen_share == 0.0  # all of it covered last frame
+
+
+def _after_a_jump(propose: bool, frames: int = 3) -> np.ndarray:
+    """Where the estimate is after the sheet was carried 10 cm unseen (as under a hand) while
+    its old place reads as covered; ``propose``: the robot's word on where it was set down."""
+    rng = np.random.default_rng(5)
+    start, moved = pose(0, 0, 0), pose(0.1, 0.02, 0.1)
+    image, mask = render(start, rng)
+    appearance = np.where(mask[..., None], image, 0).astype(np.uint8)
+    tracker = PlanarTracker(CAMERA, ObjectView(mask, appearance), start, np.random.default_rng(1))
+    if propose:
+        tracker.propose(moved, 0.5)
+    for _ in range(frames):
+        image, _ = render(moved, rng)
+        estimate = tracker.step(image, None, mask)  # the old place "covered", as the stale loop has it
+    return estimate.pose[:3, 3]
+
+
+def test_a_proposed_pose_where_the_hand_set_the_sheet_down_wins_over_staying_explained_away():
+    assert np.linalg.norm(_after_a_jump(propose=True)[:2] - [0.1, 0.02]) < 0.005
+    assert np.linalg.norm(_after_a_jump(propose=False)[:2]) < 0.01  # without it, it stays where it was
+
+
+def test_a_proposal_share_outside_zero_to_one_is_refused():
+    image, mask = render(pose(0, 0, 0), np.random.default_rng(0))
+    tracker = PlanarTracker(CAMERA, ObjectView(mask, image), pose(0, 0, 0), np.random.default_rng(1))
+    with pytest.raises(ValueError, match="share is a fraction"):
+        tracker.propose(pose(0.1, 0, 0), 1.5)
