@@ -144,7 +144,7 @@ def _needs_the_simulator(args: argparse.Namespace) -> bool:
 
 
 def _ops(args: argparse.Namespace) -> int:
-    from executive.loader import load_op_templates
+    from executive.templates import load_op_templates
     for template in sorted(load_op_templates().values(), key=lambda t: t.number):
         a, b = template.check.pair
         seen = f"{a} {template.check.expect.value} {b}" if template.check.expect else f"{b} moves with {a}"
@@ -176,7 +176,8 @@ def _skills(args: argparse.Namespace) -> int:
 
 def _validate(args: argparse.Namespace) -> int:
     """Every file given, every error in each (up to 20 a file); exit 2 if any file has one."""
-    from executive.loader import load_op_templates, load_task
+    from executive.loader import load_task
+    from executive.templates import load_op_templates
     templates = load_op_templates()
     failed = 0
     for path in args.tasks:

@@ -19,6 +19,15 @@ from executive.loader import Keys
 from executive.policy import policy_rules
 from executive.registry import NODE_TYPES
 from executive.specs import OP_FORMAT, SUBTREE_FORMAT, TASK_FORMAT, ParamSpec
+from executive.templates import (
+    CHECK_KEYS,
+    CHECK_KINDS,
+    GOALS,
+    MAX_OP_NUMBER,
+    OP_KEYS,
+    PARAM_SPEC_KEYS,
+    load_op_templates,
+)
 from perception.hierarchy import Relation
 from trees import SCHEMAS_DIRECTORY, shipped_scenes
 
@@ -56,7 +65,7 @@ def _range(low, high, integer: bool = False, description: str = "") -> dict:
 
 
 def task_schema(templates=None) -> dict:
-    templates = templates if templates is not None else loader.load_op_templates()
+    templates = templates if templates is not None else load_op_templates()
     scenes = [loader.SceneReader(loader.DEFAULT_WORLD).scene_file(path) for path in shipped_scenes().values()]
     regions = sorted({region for scene in scenes for region in scene.regions})
     skills = sorted({skill for scene in scenes for skill in scene.skill_names})
@@ -200,25 +209,25 @@ def op_schema() -> dict:
                 body["required"] = ["child"]
         node_properties[name] = body | {"description": node_type.summary}
     # A template that extends another may change one field of a parameter: none is required here.
-    param_keys = Keys((), loader.PARAM_SPEC_KEYS.required + loader.PARAM_SPEC_KEYS.optional)
+    param_keys = Keys((), PARAM_SPEC_KEYS.required + PARAM_SPEC_KEYS.optional)
     param_spec = _object(param_keys, {
         "default": {"oneOf": [{"type": "number"}, {"type": "array", "items": {"type": "number"}}]},
         "description": {"type": "string"}, "min": {"type": "number"}, "max": {"type": "number"},
         "integer": {"type": "boolean"}, "vector": {"type": "boolean", "description": "Θ may be a list"}})
     # A template gives every key, with what it extends; a base (trees/ops/bases/) only some.
-    keys = Keys(("format",), loader.OP_KEYS.required[1:] + ("extends",))
+    keys = Keys(("format",), OP_KEYS.required[1:] + ("extends",))
     return {
         "$schema": DRAFT, "$id": "contact-executive/op.schema.json", "title": "contact-executive operation template",
         **_object(keys, {
             "format": {"const": OP_FORMAT},
             "extends": {"type": "string", "description": "a template file (relative to this one) this one changes"},
-            "op": _range(1, loader.MAX_OP_NUMBER, integer=True, description="the operation's number"),
+            "op": _range(1, MAX_OP_NUMBER, integer=True, description="the operation's number"),
             "name": {"type": "string"}, "summary": {"type": "string"}, "change": {"type": "string"},
             "roles": {"type": "array", "items": {"type": "string"}, "minItems": 1},
-            "check": _object(loader.CHECK_KEYS, {
-                "kind": _enum(loader.CHECK_KINDS, "what the camera checks"),
+            "check": _object(CHECK_KEYS, {
+                "kind": _enum(CHECK_KINDS, "what the camera checks"),
                 "pair": {"type": "array", "items": {"type": "string"}, "minItems": 2, "maxItems": 2},
-                "goal": _enum(loader.GOALS, "aligned: S = expect, |δ| < δ0; apart: independent, |δ| > δ0"),
+                "goal": _enum(GOALS, "aligned: S = expect, |δ| < δ0; apart: independent, |δ| > δ0"),
                 "expect": _enum([r.value for r in Relation], "the relation wanted (hierarchy checks)")}),
             "algorithm": _enum(rules, "the policy loop around the attempt: "
                                + "; ".join(rule.summary for rule in rules.values())),

@@ -12,8 +12,8 @@ from executive.behaviours import HierarchyCheck, RecoveryAction, SkillAction
 from executive.board import step_blackboard
 from executive.context import RunContext
 from executive.eye import Observation
-from executive.loader import load_op_templates
 from executive.specs import DeltaSpec, Source, StepSpec
+from executive.templates import load_op_templates
 from perception.hierarchy import Relation
 from skills.skill import SkillFeedback, SkillStatus
 

@@ -11,9 +11,9 @@ from py_trees.common import Status
 from executive.board import step_blackboard
 from executive.context import RunContext
 from executive.decorators import PolicyLoop
-from executive.loader import load_op_templates
 from executive.policy import PolicyRule, policy_rules
 from executive.specs import DeltaSpec, Source, StepSpec
+from executive.templates import load_op_templates
 from perception.hierarchy import Relation
 
 pytestmark = pytest.mark.usefixtures("clean_blackboard")

@@ -9,8 +9,9 @@ import pytest
 from executive.builder import build_tree
 from executive.context import RunContext
 from executive.errors import TaskFileError
-from executive.loader import OPS_DIRECTORY, load_op_template, load_op_templates, load_task
+from executive.loader import load_task
 from executive.specs import Source
+from executive.templates import OPS_DIRECTORY, load_op_template, load_op_templates
 from perception.hierarchy import Relation
 
 TREES = Path(__file__).resolve().parents[2] / "trees"
