@@ -176,18 +176,18 @@ def _skills(args: argparse.Namespace) -> int:
 
 def _validate(args: argparse.Namespace) -> int:
     """Every file given, every error in each (up to 20 a file); exit 2 if any file has one."""
-    from executive.loader import load_task
+    from executive.loader import describe_file
     from executive.templates import load_op_templates
     templates = load_op_templates()
     failed = 0
     for path in args.tasks:
         try:
-            task = load_task(path, templates)
+            description = describe_file(path, templates)
         except TaskFileError as error:
             print(error, file=sys.stderr)
             failed += 1
             continue
-        print(f"{path}: ok ({task.name}: {len(task.steps)} steps in scene {task.scene})")
+        print(f"{path}: ok ({description})")
     if failed and len(args.tasks) > 1:
         print(f"{failed} of {len(args.tasks)} files have errors", file=sys.stderr)
     return EXIT_BAD_INPUT if failed else EXIT_SUCCESS

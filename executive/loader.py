@@ -16,6 +16,7 @@ from executive.errors import ErrorCollector, TaskFileError, choices_hint
 from executive.policy import PolicyRule, policy_rules
 from executive.scene_file import load_scene
 from executive.specs import (
+    OP_FORMAT,
     SUBTREE_FORMAT,
     TASK_FORMAT,
     ConditionSpec,
@@ -31,7 +32,7 @@ from executive.specs import (
     TaskSpec,
     all_items,
 )
-from executive.templates import load_op_templates, param_value
+from executive.templates import load_op_template, load_op_templates, param_value
 from executive.worlds import DEFAULT_WORLD, load_world
 from executive.yaml_fields import Keys
 from executive.yaml_fields import check_format as _format
@@ -352,6 +353,38 @@ def _port_value(node: Located, port: str) -> str | float:
     return node.value
 
 
+def check_subtree_file(path: str | Path) -> tuple[str, tuple[str, ...]]:
+    """A subtree file on its own: its format, its ports, and that every ``$name`` in its steps
+    is one of them. Its regions, skills and parameters are checked where a task calls it (they
+    are the calling scene's). Returns (its name, its ports)."""
+    root = _mapping(load_located(path), "a subtree file", SUBTREE_KEYS)
+    _format(root, SUBTREE_FORMAT)
+    declared = _mapping(root["ports"], "ports", (), tuple(root["ports"].value)) if "ports" in root else {}
+    for port, description in declared.items():
+        _string(description, f"port {port!r}'s description")
+    _bind_ports(root["steps"], {port: port for port in declared}, root["subtree"])
+    return _string(root["subtree"], "subtree"), tuple(declared)
+
+
+def describe_file(path: str | Path, templates: dict[str, OpTemplate]) -> str:
+    """What ``executive validate`` says of a file it finds sound, by the file's ``format``: a
+    task (loaded whole, with its scene), an operation template, or a subtree file (as far as it
+    stands alone); raises TaskFileError otherwise."""
+    path = find_task(path)
+    node = load_located(path)
+    written = node.value.get("format") if isinstance(node.value, dict) else None
+    kind = written.value if written is not None else None
+    if kind == OP_FORMAT:
+        template = load_op_template(path)
+        return f"operation Op.{template.number} {template.name} ({template.algorithm})"
+    if kind == SUBTREE_FORMAT:
+        name, ports = check_subtree_file(path)
+        return (f"subtree {name}: ports {', '.join(ports) or 'none'}; its regions and skills are checked "
+                f"where a task calls it")
+    task = load_task(path, templates)
+    return f"{task.name}: {len(task.steps)} steps in scene {task.scene}"
+
+
 def _bind_ports(node: Located, ports: dict[str, str | float], call: Located) -> Located:
     """The subtree's steps with every scalar ``$port`` replaced by the port's value (kept at its
     place in the subtree file, so later errors point there)."""
@@ -459,8 +492,8 @@ def _theta_source(node: Located, reading: _Reading, template: OpTemplate) -> Ste
     source_id = _string(from_node, "from")
     source = reading.steps.get(source_id)
     if source is None:
-        raise from_node.error(f"theta0 from {source_id!r}: no step before this one has that id"
-                              f"{choices_hint(source_id, reading.steps)}")
+        earlier = choices_hint(source_id, reading.steps) if reading.steps else " (no step comes before this one)"
+        raise from_node.error(f"theta0 from {source_id!r}: no step before this one has that id{earlier}")
     if source.template.algorithm != template.algorithm:
         raise from_node.error(f"theta0 from {source_id!r}: that step runs {source.template.algorithm}, "
                               f"this one {template.algorithm}")

@@ -32,6 +32,21 @@ def test_validate_accepts_every_shipped_task():
     assert result.stdout.count(": ok (") == len(tasks)
 
 
+def test_validate_knows_templates_and_subtrees_by_their_format(tmp_path):
+    files = sorted(str(p) for p in (ROOT / "trees" / "ops").glob("*.yaml")) + \
+        sorted(str(p) for p in (ROOT / "trees" / "subtrees").glob("*.yaml"))
+    result = executive("validate", *files)
+    assert result.returncode == 0, result.stderr
+    assert "ok (operation Op.5 scoop (alg1))" in result.stdout
+    assert "ok (subtree place_unless_there: ports object, onto, under, place, plane_z_m;" in result.stdout
+    broken = tmp_path / "broken.yaml"
+    broken.write_text((ROOT / "trees" / "subtrees" / "place_unless_there.yaml").read_text()
+                      .replace("skill: $place", "skill: $plaec"))
+    refused = executive("validate", str(broken))
+    assert refused.returncode == 2 and "Traceback" not in refused.stderr
+    assert "broken.yaml:26:18: no port 'plaec' in this subtree (did you mean 'place'?)" in refused.stderr
+
+
 @pytest.mark.parametrize("command", ["validate", "run"])
 def test_malformed_task_exits_2_with_its_place_and_no_traceback(tmp_path, command):
     bad = tmp_path / "bad.yaml"
