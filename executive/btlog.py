@@ -89,7 +89,7 @@ def tree_xml(nodes: list[dict], tree_id: str) -> str:
         if not builtin:
             _, inputs, outputs = models.setdefault(element_id, (category, set(), set()))
             outputs.update(node.get("outputs", []))
-            inputs.update(port for port in ports if port not in outputs)
+            inputs.update(ports)
     model = ElementTree.SubElement(root, "TreeNodesModel")
     for element_id, (category, inputs, outputs) in sorted(models.items()):
         declared = ElementTree.SubElement(model, category, ID=element_id)

@@ -64,14 +64,11 @@ class PolicyLoop(py_trees.decorators.Decorator):
     def initialise(self) -> None:
         """Θ ← Θ0 and ε ← ε0 the first time — or the Θ and ε the step named by ``theta_from``
         learnt; a loop restarted by an enclosing group goes on from the Θ and ε it had learnt."""
-        params = self.step.params
         if self._learnt is None:
-            if self.step.theta_from is not None:
-                theta = self.blackboard.get(f"/{self.step.theta_from}/theta_learnt")
-                epsilon = self.blackboard.get(f"/{self.step.theta_from}/epsilon_learnt")
-                self._learnt = (np.array(theta, float), float(epsilon))
-            else:
-                self._learnt = (np.atleast_1d(np.asarray(params["theta0"], float)), float(params.get("epsilon0", 0.0)))
+            # This loop published its own Θ0 and ε0 as learnt when it was built.
+            source = self.step.theta_from or self.step.id
+            self._learnt = (np.array(self.blackboard.get(f"/{source}/theta_learnt"), float),
+                            float(self.blackboard.get(f"/{source}/epsilon_learnt")))
             self.blackboard.attempts = []
         self.blackboard.theta, self.blackboard.epsilon = self._learnt
         self.blackboard.attempt = 1

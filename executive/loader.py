@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from executive.errors import ErrorCollector, TaskFileError, choices_hint
-from executive.policy import PolicyRule, policy_rules
+from executive.policy import PolicyRule
 from executive.scene_file import load_scene
 from executive.specs import (
     OP_FORMAT,
@@ -329,11 +329,7 @@ def _subtree(item: Located, path: Path, stack: tuple[Path, ...], reading: _Readi
                                    f"{choices_hint(name, shipped_subtrees())}")
     target = target.resolve()
     _check_nesting(fields["file"], target, stack)
-    root = _mapping(load_located(target), "a subtree file", SUBTREE_KEYS)
-    _format(root, SUBTREE_FORMAT)
-    declared = _mapping(root["ports"], "ports", (), tuple(root["ports"].value)) if "ports" in root else {}
-    for port, description in declared.items():
-        _string(description, f"port {port!r}'s description")
+    root, declared = _read_subtree_file(target)
     given = _mapping(fields["ports"], "ports", tuple(declared), ()) if "ports" in fields else {}
     if declared and "ports" not in fields:
         raise item.error(f"subtree {target.name} needs ports: {', '.join(declared)}")
@@ -341,7 +337,8 @@ def _subtree(item: Located, path: Path, stack: tuple[Path, ...], reading: _Readi
     call_id = _item_id(fields["id"])
     steps = _bind_ports(root["steps"], ports, fields["id"])
     if "params" in fields:
-        steps = _override_params(steps, _mapping(fields["params"], "params", (), _inner_ids(steps)))
+        param_names = tuple(sorted({name for template in reading.templates.values() for name in template.params}))
+        steps = _override_params(steps, _mapping(fields["params"], "params", (), _inner_ids(steps)), param_names)
     items = tuple(_items(steps, target, stack, reading, f"{prefix}{call_id}/"))
     return SubtreeSpec(id=prefix + call_id, file=str(target), ports=ports, items=items, source=_source(item))
 
@@ -353,15 +350,21 @@ def _port_value(node: Located, port: str) -> str | float:
     return node.value
 
 
-def check_subtree_file(path: str | Path) -> tuple[str, tuple[str, ...]]:
-    """A subtree file on its own: its format, its ports, and that every ``$name`` in its steps
-    is one of them. Its regions, skills and parameters are checked where a task calls it (they
-    are the calling scene's). Returns (its name, its ports)."""
+def _read_subtree_file(path: str | Path) -> tuple[dict[str, Located], dict[str, Located]]:
+    """A subtree file's top-level fields, format checked, and its ports (name → description)."""
     root = _mapping(load_located(path), "a subtree file", SUBTREE_KEYS)
     _format(root, SUBTREE_FORMAT)
     declared = _mapping(root["ports"], "ports", (), tuple(root["ports"].value)) if "ports" in root else {}
     for port, description in declared.items():
         _string(description, f"port {port!r}'s description")
+    return root, declared
+
+
+def check_subtree_file(path: str | Path) -> tuple[str, tuple[str, ...]]:
+    """A subtree file on its own: its format, its ports, and that every ``$name`` in its steps
+    is one of them. Its regions, skills and parameters are checked where a task calls it (they
+    are the calling scene's). Returns (its name, its ports)."""
+    root, declared = _read_subtree_file(path)
     _bind_ports(root["steps"], {port: port for port in declared}, root["subtree"])
     return _string(root["subtree"], "subtree"), tuple(declared)
 
@@ -421,9 +424,9 @@ def _inner_ids(steps: Located) -> tuple[str, ...]:
     return tuple(found)
 
 
-def _override_params(steps: Located, overrides: dict[str, Located]) -> Located:
-    """The steps with ``overrides[STEP_ID]``'s keys merged over that step's params."""
-    param_names = tuple(sorted({name for rule in policy_rules().values() for name in rule.all_params}))
+def _override_params(steps: Located, overrides: dict[str, Located], param_names: tuple[str, ...]) -> Located:
+    """The steps with ``overrides[STEP_ID]``'s keys (of ``param_names``) merged over that step's
+    params."""
     def visit(node: Located) -> Located:
         if isinstance(node.value, list):
             return replace(node, value=[visit(child) for child in node.value])

@@ -20,14 +20,28 @@ def worked_example(name: str = "worked-example") -> str:
     return match.group(1)
 
 
+def scene_and_task(tmp_path: Path, scene: tuple[str, str], task: tuple[str, str]) -> Path:
+    """The README's scene and task examples (file name, marker) written beside each other; the task's path."""
+    (tmp_path / scene[0]).write_text(worked_example(scene[1]))
+    path = tmp_path / task[0]
+    path.write_text(worked_example(task[1]))
+    return path
+
+
+def run_seed(path: Path | str, seed: int, tmp_path: Path):
+    """A task file (or a shipped task by name) run once on ``seed``, no pictures."""
+    py_trees.blackboard.Blackboard.clear()
+    return run_task(load_task(path), RunOptions(seed=seed, out_dir=tmp_path / "run", save_frames=False))
+
+
+SOAP_EXAMPLE = (("soap_dish.yaml", "worked-scene"), ("soap_on_dish.yaml", "worked-scene-task"))
+PARALLEL_EXAMPLE = (("two_soaps.yaml", "parallel-scene"), ("both_soaps.yaml", "parallel-task"))
+
+
 def test_the_scene_example_and_its_task_run_and_a_missed_aim_is_corrected(tmp_path):
     """Seed 0: the dish lies 1.4 cm off its declared place; the first placement is that far off,
     the second, aimed by δ (the soap taken again where the hand left it), within 12 mm."""
-    (tmp_path / "soap_dish.yaml").write_text(worked_example("worked-scene"))
-    path = tmp_path / "soap_on_dish.yaml"
-    path.write_text(worked_example("worked-scene-task"))
-    py_trees.blackboard.Blackboard.clear()
-    result = run_task(load_task(path), RunOptions(seed=0, out_dir=tmp_path / "run", save_frames=False))
+    result = run_seed(scene_and_task(tmp_path, *SOAP_EXAMPLE), 0, tmp_path)
     assert result.status == "success" and result.success_ground_truth
     assert [a["outcome"] for a in result.attempts] == ["retry", "goal reached"]
 
@@ -63,9 +77,7 @@ def test_the_readme_shows_the_shipped_subtree_and_the_task_that_calls_it():
 def test_the_subtree_task_places_twice_the_second_time_from_what_the_first_learnt(tmp_path):
     """Seed 1: the tray 1.2 cm off; the first placing corrects its aim once, the second starts
     from that aim and hits at once. The tree shown in the README is this run's."""
-    py_trees.blackboard.Blackboard.clear()
-    result = run_task(load_task("notebook_back_on_tray"), RunOptions(seed=1, out_dir=tmp_path / "run",
-                                                                     save_frames=False))
+    result = run_seed("notebook_back_on_tray", 1, tmp_path)
     assert result.status == "success" and result.success_ground_truth
     places = {step: [a for a in result.attempts if a["step"] == step] for step in ("first/place", "again/place")}
     assert [a["outcome"] for a in places["first/place"]] == ["retry", "goal reached"]
@@ -77,11 +89,7 @@ def test_the_subtree_task_places_twice_the_second_time_from_what_the_first_learn
 
 
 def test_the_parallel_example_places_both_soaps_at_once(tmp_path):
-    (tmp_path / "two_soaps.yaml").write_text(worked_example("parallel-scene"))
-    path = tmp_path / "both_soaps.yaml"
-    path.write_text(worked_example("parallel-task"))
-    py_trees.blackboard.Blackboard.clear()
-    result = run_task(load_task(path), RunOptions(seed=0, out_dir=tmp_path / "run", save_frames=False))
+    result = run_seed(scene_and_task(tmp_path, *PARALLEL_EXAMPLE), 0, tmp_path)
     assert result.status == "success" and result.success_ground_truth
     (left,), (right,) = ([a for a in result.attempts if a["step"] == hand] for hand in ("left", "right"))
     # Together, not one after the other: both placings end within 0.2 s, in the time of one.
@@ -89,10 +97,9 @@ def test_the_parallel_example_places_both_soaps_at_once(tmp_path):
 
 
 def test_a_parallel_on_one_hand_gets_the_message_shown(tmp_path):
+    path = scene_and_task(tmp_path, *PARALLEL_EXAMPLE)
     (tmp_path / "two_soaps.yaml").write_text(worked_example("parallel-scene").replace(
         "right_put: {skill: place_on, hand: right", "right_put: {skill: place_on, hand: left"))
-    path = tmp_path / "both_soaps.yaml"
-    path.write_text(worked_example("parallel-task"))
     try:
         load_task(path)
     except TaskFileError as error:
