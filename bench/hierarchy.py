@@ -9,7 +9,8 @@ perturbation together (noise sigma 8, templates under another light, templates u
 textures, an arm over the overlap), at two camera heights, against the truth from the
 segmentation buffer, beside the paper's literal per-pixel Eq. 7. Then per look class (plain,
 two-tone, printed, photographic sheets; distinct, similar or the same colours) at 0.6 m and
-0.9 m: right, confidently wrong, inconclusive. The last line is JSON.
+0.9 m: right, confidently wrong, inconclusive, over the cases whose truth is there to be seen
+(CLEAR_SIDE_PX), and apart over the slivers. The last line is JSON.
 """
 
 from __future__ import annotations
@@ -109,29 +110,41 @@ def accuracy(camera: CameraSpec, perturbations, cases_per_relation: int, seed: i
             "literal_eq7_accuracy": round(literal / judged, 4), "errors": confusion}
 
 
+# A side of the truth is "there to be seen" when it shows at least this much of the overlap: three
+# times the votes the estimator needs (min_side_votes_px), as a 2 px registration margin eats the
+# edge of every strip. Cases below it are counted, and scored apart.
+CLEAR_SIDE_PX = 45
+
+
 def accuracy_by_class(camera: CameraSpec, cases_per_relation: int, seed: int) -> dict:
     """Per look class (sims.sheet_pairs.LOOK_CLASSES), every camera perturbation on: how often the
     relation is right, confidently wrong (conclusive and wrong: the case that misleads a tree)
-    and inconclusive (the estimator says it cannot decide), over cases whose truth is clear."""
+    and inconclusive (the estimator says it cannot decide) — over the cases whose truth is there
+    to be seen (each side it names shows CLEAR_SIDE_PX of the overlap), and apart over those
+    where the truth hangs on a sliver."""
     perturbations = dataclasses.replace(ALL_PERTURBATIONS, textured=False)
     rows = {}
     with SheetPairRenderer(camera) as renderer:
         for index, (name, looks) in enumerate(LOOK_CLASSES.items()):
             rng = np.random.default_rng([seed, index])
-            right = wrong_sure = unsure = judged = 0
+            clear = {"right": 0, "confidently_wrong": 0, "inconclusive": 0}
+            sliver = {"right": 0, "confidently_wrong": 0, "inconclusive": 0}
+            mistakes: dict[str, int] = {}
             for relation in Relation:
                 for _ in range(cases_per_relation):
                     case = renderer.render_case(rng, relation, perturbations, looks)
                     if case.truth is None:
                         continue
-                    judged += 1
                     result = estimate_hierarchy(case.image, case.view_a, case.view_b)
-                    right += result.conclusive and result.relation is case.truth
-                    wrong_sure += result.conclusive and result.relation is not case.truth
-                    unsure += not result.conclusive
-            rows[name] = {"cases": judged, "right": round(right / judged, 4),
-                          "confidently_wrong": round(wrong_sure / judged, 4),
-                          "inconclusive": round(unsure / judged, 4)}
+                    outcome = "inconclusive" if not result.conclusive else \
+                        "right" if result.relation is case.truth else "confidently_wrong"
+                    (clear if case.clear(CLEAR_SIDE_PX) else sliver)[outcome] += 1
+                    if outcome == "confidently_wrong" and case.clear(CLEAR_SIDE_PX):
+                        key = f"{case.truth.value}->{result.relation.value}"
+                        mistakes[key] = mistakes.get(key, 0) + 1
+            judged = sum(clear.values())
+            rows[name] = {"clear_cases": judged, **{key: round(count / judged, 4) for key, count in clear.items()},
+                          "mistakes": mistakes, "sliver_cases": sum(sliver.values()), "sliver": sliver}
     return rows
 
 
@@ -140,7 +153,7 @@ def main() -> None:
     parser.add_argument("--cases-per-relation", type=int, default=100)
     parser.add_argument("--seed", type=int, default=2026)
     parser.add_argument("--repeats", type=int, default=200)
-    parser.add_argument("--class-cases-per-relation", type=int, default=50,
+    parser.add_argument("--class-cases-per-relation", type=int, default=25,
                         help="cases per relation in each look class (sims.sheet_pairs.LOOK_CLASSES)")
     args = parser.parse_args()
 

@@ -9,19 +9,27 @@ distance), and call the pair
 * ``one_way_down`` if every pixel votes for B (A under B),
 * ``mutual``       if pixels vote both ways (one object runs into the other).
 
-"Every pixel" breaks on the first noisy pixel, so this module keeps the idea and changes the
-rule to one that weighs evidence:
+"Every pixel" breaks on the first noisy pixel, and a pixel's colour alone breaks on printed
+paper and on near shades, so this module keeps the idea and changes the rule to one that weighs
+evidence:
 
 1. Only the *usable* overlap votes: R_AB eroded by ``boundary_margin_px``, since a tracker's
    region is off by a pixel or two at its edge, where the wrong object shows.
-2. Each template is compared as a per-channel colour *range* over a (2m+1)² window
-   (m = ``boundary_margin_px``), not as one colour, so a template shifted by up to m pixels still
-   matches its own texture.
-3. Each template's light is matched to the scene by a per-channel gain, read off the pixels
-   that only that object covers, robust to a third object hiding most of them.
-4. A pixel votes for X only if it looks like X (distance <= ``match_tolerance``), the two
-   templates differ there (contrast >= ``min_template_contrast``), and X is nearer by at least
-   ``vote_margin``. Pixels of a third object (an arm, a tool) match neither and do not vote.
+2. Each template is brought onto the frame from the pixels only its object covers: a
+   per-channel light gain (robust to a third object hiding most of them), the shift of up to
+   ``boundary_margin_px`` that best aligns its texture there, and a tolerance — how far its own
+   pixels stay from it (``tolerance_factor`` times their median distance).
+3. A pixel's evidence is its patch's, not its own: the distances to the aligned templates are
+   averaged over its ``patch_px``² patch, so print and texture count by their shape (a shifted
+   mark matches nothing) and noise averages out. Where the two templates differ too little in
+   that patch to decide (a light paper on a paper of a near shade), the average is taken over
+   the ``wide_patch_px``² patch, at a margin as much smaller as its noise is.
+4. A pixel votes for X only if it looks like X (its patch's median distance within X's
+   tolerance), the templates differ there (contrast >= ``min_template_contrast``, or
+   ``min_wide_contrast`` over the wide patch), and X is nearer by ``vote_margin``. Pixels of a
+   third object match neither and do not vote: the robot's own links (``occluder_mask``), and
+   any pixel that the colours seen just around the pair explain about as well — an arm that
+   reaches across the pair shows beyond it too.
 5. Votes count only where they are spatially coherent (they survive a morphological opening of
    ``coherence_px``), and a side of the pair has evidence when its coherent votes reach
    ``min_side_votes_px`` pixels and ``min_side_fraction`` of all coherent votes.
@@ -79,14 +87,16 @@ class HierarchyParams:
     """Thresholds of the estimator. Distances are L1 over RGB in grey levels, saturated at 255.
 
     boundary_margin_px:    pixels this close to either region's edge do not vote, and each
-                           template may be misregistered by this much [px]. Default 2, a
-                           tracker's typical error.
-    match_tolerance:       a pixel shows template X only if its distance to X is at most this.
-                           Default 90: sensor noise of sigma 8 per channel stays below ~50,
-                           a third object's colour is usually far above.
-    min_template_contrast: the two templates must differ by at least this at a pixel for it to
-                           vote. Default 60.
-    vote_margin:           the nearer template must be nearer by at least this. Default 30.
+                           template may be misregistered by this much: shifts up to it are tried
+                           [px]. Default 2, a tracker's typical error.
+    match_tolerance:       the tolerance of a template whose object shows too few pixels of its
+                           own to measure one (a lid inside the pot's region). Default 90: sensor
+                           noise of sigma 8 per channel stays below ~50.
+    min_template_contrast: the two templates' mean distance over a pixel's patch must reach this
+                           for the patch to decide. Default 25.
+    vote_margin:           the nearer template must be nearer, on the patch's mean, by at least
+                           this. Default 10 (a patch of 25 pixels of sigma-8 noise averages to
+                           within ~2).
     coherence_px:          side of the square opening applied to each side's votes [px];
                            isolated noisy votes vanish, surfaces of contact stay. Default 3.
     min_overlap_px:        a usable overlap smaller than this is contact, not overlap: the pair
@@ -94,8 +104,9 @@ class HierarchyParams:
                            Default 20.
     min_side_votes_px:     coherent votes one side needs to count as evidence [px]. Default 15.
     min_side_fraction:     ... and the share of all coherent votes it needs. Default 0.03.
-    min_gain_samples:      pixels needed to estimate a template's light gain. Default 30.
-    max_gain_samples:      at most this many pixels per object are read for it. Default 400.
+    min_gain_samples:      pixels an object must show of its own to measure its gain, shift and
+                           tolerance. Default 30.
+    max_gain_samples:      at most this many pixels per object are read for them. Default 400.
     gain_candidates:       single-pixel gains tried as the scene's light. Default 16.
     gain_inlier_tolerance: a pixel is explained by a gain if image and lit template differ by at
                            most this; tighter than match_tolerance, so that a grey arm is not
@@ -103,12 +114,31 @@ class HierarchyParams:
     gain_limits:           the light gain (image / template, per channel) is clipped to this
                            range: templates come from the same scene, whose light changes by
                            tens of percent, not by factors. Default (0.6, 1.6).
+    patch_px:              side of the patch a pixel's evidence is averaged over (odd, >= 3)
+                           [px]. Default 5.
+    wide_patch_px:         side of the patch where the templates differ little (odd, >=
+                           patch_px) [px]. Default 15.
+    min_wide_contrast:     the templates' mean distance over the wide patch must reach this.
+                           Default 10: near shades of one paper, 13–36 apart, still decide.
+    tolerance_factor:      a template's tolerance is this times the median distance of its own
+                           pixels that its gain explains. Default 1.5.
+    min_match_tolerance:   ... and at least this. Default 30.
+    shift_gain:            a template is shifted only if that lowers its own pixels' mean
+                           distance by at least this: flat regions do not say. Default 0.5.
+    surroundings_px:       the ring, (first, last) pixels beyond both regions, whose colours are
+                           those of a third object [px]. Default (6, 14): past a misregistered
+                           edge, and near enough to see an arm that reaches across.
+    palette_size:          at most this many colours stand for the ring (0: no third-object
+                           test). Default 4.
+    palette_tolerance:     a ring colour stands for the ring's samples this near it. Default 40.
+    palette_share:         ... and must stand for at least this share of them. Default 0.02.
+    palette_samples:       at most this many ring pixels are read for it. Default 160.
     """
 
     boundary_margin_px: int = 2
     match_tolerance: float = 90.0
-    min_template_contrast: float = 60.0
-    vote_margin: float = 30.0
+    min_template_contrast: float = 25.0
+    vote_margin: float = 10.0
     coherence_px: int = 3
     min_overlap_px: int = 20
     min_side_votes_px: int = 15
@@ -118,15 +148,39 @@ class HierarchyParams:
     gain_candidates: int = 16
     gain_inlier_tolerance: float = 45.0
     gain_limits: tuple[float, float] = (0.6, 1.6)
+    patch_px: int = 5
+    wide_patch_px: int = 15
+    min_wide_contrast: float = 10.0
+    tolerance_factor: float = 1.5
+    min_match_tolerance: float = 30.0
+    shift_gain: float = 0.5
+    surroundings_px: tuple[int, int] = (6, 14)
+    palette_size: int = 4
+    palette_tolerance: float = 40.0
+    palette_share: float = 0.02
+    palette_samples: int = 160
 
     def __post_init__(self) -> None:
         for name in ("boundary_margin_px", "coherence_px", "min_overlap_px", "min_side_votes_px",
-                     "min_gain_samples", "max_gain_samples", "gain_candidates"):
+                     "min_gain_samples", "max_gain_samples", "gain_candidates", "patch_px",
+                     "wide_patch_px", "palette_size", "palette_samples"):
             value = getattr(self, name)
             if not isinstance(value, (int, np.integer)) or value < 0:
                 raise ValueError(f"HierarchyParams.{name} must be a non-negative int, got {value!r}")
+        for name in ("patch_px", "wide_patch_px"):
+            value = getattr(self, name)
+            if value < 3 or value % 2 == 0:
+                raise ValueError(f"HierarchyParams.{name} must be an odd int of at least 3, got {value!r}")
+        if self.wide_patch_px < self.patch_px:
+            raise ValueError(f"HierarchyParams.wide_patch_px must be at least patch_px ({self.patch_px}), "
+                             f"got {self.wide_patch_px}")
+        first_px, last_px = self.surroundings_px
+        if not 0 <= first_px < last_px:
+            raise ValueError(f"HierarchyParams.surroundings_px must be (first, last) with 0 <= first < last, "
+                             f"got {self.surroundings_px!r}")
         for name in ("match_tolerance", "min_template_contrast", "vote_margin",
-                     "gain_inlier_tolerance"):
+                     "gain_inlier_tolerance", "min_wide_contrast", "min_match_tolerance",
+                     "palette_tolerance"):
             value = getattr(self, name)
             if not 0.0 <= float(value) <= 255.0:
                 raise ValueError(f"HierarchyParams.{name} must be in [0, 255], got {value!r}")
@@ -137,6 +191,8 @@ class HierarchyParams:
         if not 0.0 <= self.min_side_fraction <= 1.0:
             raise ValueError(
                 f"HierarchyParams.min_side_fraction must be in [0, 1], got {self.min_side_fraction!r}")
+        if not self.tolerance_factor > 0.0:
+            raise ValueError(f"HierarchyParams.tolerance_factor must be positive, got {self.tolerance_factor!r}")
         low, high = self.gain_limits
         if not 0.0 < low <= 1.0 <= high:
             raise ValueError(
@@ -155,6 +211,9 @@ class HierarchyResult:
     conclusive:  False when the overlap was large enough but no side had evidence; the relation
                  is then the plain majority of whatever votes there were (or independent).
     gain_a / gain_b: per-channel light gain (image / template) applied to each template.
+    shift_a_yx / shift_b_yx: the shift each template was compared at (its pixel (y + dy, x + dx)
+                 with the frame's (y, x)) [px].
+    tolerance_a / tolerance_b: the patch distance up to which each template was matched.
     labels:      PixelLabel per pixel of the overlap's bounding box (uint8), or None if no overlap.
     origin_yx:   image coordinates of labels[0, 0].
     """
@@ -168,6 +227,10 @@ class HierarchyResult:
     conclusive: bool
     gain_a: tuple[float, float, float]
     gain_b: tuple[float, float, float]
+    shift_a_yx: tuple[int, int] = (0, 0)
+    shift_b_yx: tuple[int, int] = (0, 0)
+    tolerance_a: float = 0.0
+    tolerance_b: float = 0.0
     labels: np.ndarray | None = field(default=None, repr=False, compare=False)
     origin_yx: tuple[int, int] = (0, 0)
 
@@ -201,7 +264,8 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
     body (the robot's own links, drawn from its model at its measured joints): they match
     neither template, however alike their colours. Raises ValueError naming the argument when a
     shape or dtype is wrong. Work is confined to the bounding box of R_A ∩ R_B (plus the
-    margin), apart from a subsampled pass over each object's own pixels to estimate its light gain.
+    margin), apart from samples of each object's own pixels (its light, shift and tolerance) and
+    of a ring around both regions (the colours of what surrounds them).
     """
     _check_inputs(image, view_a, view_b)
     if occluder_mask is not None and (occluder_mask.shape != image.shape[:2] or occluder_mask.dtype != bool):
@@ -221,19 +285,20 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
     crop = np.s_[y0:y1, x0:x1]
 
     gain_a, gain_b = _light_gains(image, view_a, view_b, params)
+    fit_a = _fit_template(image, view_a, view_b.mask, gain_a, params)
+    fit_b = _fit_template(image, view_b, view_a.mask, gain_b, params)
 
     overlap_crop = cv2.compare(overlap[crop].view(np.uint8), 0, cv2.CMP_GT)  # type: ignore[call-overload]
     usable = _erode(overlap_crop, margin)
-    low_a, high_a = _colour_range(view_a.appearance[crop], margin, gain_a)
-    low_b, high_b = _colour_range(view_b.appearance[crop], margin, gain_b)
+    lit_a = _lit(_window(view_a.appearance, (y0, y1, x0, x1), fit_a.shift_yx), fit_a.gain)
+    lit_b = _lit(_window(view_b.appearance, (y0, y1, x0, x1), fit_b.shift_yx), fit_b.gain)
     pixels = image[crop]
-    distance_a = _distance_to_range(pixels, low_a, high_a)
-    distance_b = _distance_to_range(pixels, low_b, high_b)
-    contrast = _range_gap(low_a, high_a, low_b, high_b)
-    occluder = None if occluder_mask is None else \
-        cv2.compare(occluder_mask[crop].view(np.uint8), 0, cv2.CMP_GT)  # type: ignore[call-overload]
-    masks, raw_a_px, raw_b_px = _classify(overlap_crop, usable, distance_a, distance_b, contrast,
-                                          params, occluder)
+    occluder = None if occluder_mask is None else occluder_mask[crop]
+    palette = _surroundings_palette(image, view_a.mask | view_b.mask, occluder_mask, params)
+    masks, raw_a_px, raw_b_px = _classify(
+        overlap_crop, usable, (_distance(pixels, lit_a), _distance(pixels, lit_b)),
+        _distance(lit_a, lit_b), (fit_a.tolerance, fit_b.tolerance), params, occluder,
+        _palette_distance(pixels, palette))
 
     labels = np.zeros(usable.shape, np.uint8)
     for label, mask in masks.items():
@@ -247,46 +312,94 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
         votes_a_px=count[PixelLabel.VOTE_A], votes_b_px=count[PixelLabel.VOTE_B],
         ignored_px={label.name.lower(): count[label] for label in _IGNORED_LABELS},
         conclusive=conclusive,
-        gain_a=_rgb(gain_a), gain_b=_rgb(gain_b),
+        gain_a=_rgb(fit_a.gain), gain_b=_rgb(fit_b.gain),
+        shift_a_yx=fit_a.shift_yx, shift_b_yx=fit_b.shift_yx,
+        tolerance_a=fit_a.tolerance, tolerance_b=fit_b.tolerance,
         labels=labels, origin_yx=(int(y0), int(x0)))
 
 
-def _classify(overlap: np.ndarray, usable: np.ndarray, distance_a: np.ndarray,
-              distance_b: np.ndarray, contrast: np.ndarray, params: HierarchyParams,
-              occluder: np.ndarray | None = None) -> tuple[dict[PixelLabel, np.ndarray], int, int]:
-    """Split the overlap into disjoint uint8 (0/255) masks, one per PixelLabel but OUTSIDE;
-    ``occluder`` (0/255) pixels match neither template.
+def _classify(overlap: np.ndarray, usable: np.ndarray, distances: tuple[np.ndarray, np.ndarray],
+              contrast: np.ndarray, tolerances: tuple[float, float], params: HierarchyParams,
+              occluder: np.ndarray | None = None,
+              surroundings: np.ndarray | None = None) -> tuple[dict[PixelLabel, np.ndarray], int, int]:
+    """Split the overlap into disjoint uint8 (0/255) masks, one per PixelLabel but OUTSIDE.
+
+    distances: each pixel's L1 distance to the lit templates A and B; contrast: the templates'
+    distance to each other (uint8 each); tolerances: the largest patch-mean distance at which A,
+    and B, are matched; occluder: bool, pixels that match neither; surroundings: each pixel's
+    distance to the colours around the pair (uint8), or None: a pixel they explain about as
+    well as the nearer template (within vote_margin) matches neither — a third body reaching
+    over the pair looks like itself beyond it too. A pixel's evidence is the
+    mean over the matched pixels of its patch_px² patch; where that does not decide (the
+    templates differ too little there: a light paper on a paper of a near shade), the mean over
+    its wide_patch_px² patch, at a margin as much smaller as the noise of a wider mean is.
 
     Also returns the votes for A and for B before the coherence opening [px].
-
-    Distances are saturated at 255; the parameter checks keep every comparison here exact.
     """
-    # OpenCV's stubs take no scalar operand, OpenCV does
-    contrasted = cv2.compare(contrast, params.min_template_contrast, cv2.CMP_GE)  # type: ignore[call-overload]
-    nearest = cv2.min(distance_a, distance_b)
-    matched = cv2.compare(nearest, params.match_tolerance, cv2.CMP_LE)  # type: ignore[call-overload]
+    tolerance_a, tolerance_b = tolerances
+    # Matched: the patch's median distance within tolerance (noise-proof), and the pixel's own
+    # within twice it (a pixel of a third body beside the sheet does not pass for its neighbours).
+    distance_a, distance_b = distances
+    matched_a = _mostly(distance_a <= tolerance_a, params.patch_px) & (distance_a <= 2 * tolerance_a)
+    matched_b = _mostly(distance_b <= tolerance_b, params.patch_px) & (distance_b <= 2 * tolerance_b)
+    matched = (matched_a | matched_b) & (usable > 0)
     if occluder is not None:
-        matched = cv2.bitwise_and(matched, cv2.bitwise_not(occluder))
-    candidate = cv2.bitwise_and(cv2.bitwise_and(usable, contrasted), matched)
-    margin = int(params.vote_margin)
-    raw_a = cv2.bitwise_and(candidate, cv2.compare(distance_b, cv2.add(distance_a, margin),
-                                                   cv2.CMP_GE))
-    raw_b = cv2.bitwise_and(candidate, cv2.compare(distance_a, cv2.add(distance_b, margin),
-                                                   cv2.CMP_GE))
-    votes_a = _open(raw_a, params.coherence_px)
-    votes_b = _open(raw_b, params.coherence_px)
+        matched &= ~occluder
+    if surroundings is not None:
+        nearer = cv2.min(distance_a, distance_b).astype(np.int16)
+        matched &= ~_mostly(surroundings.astype(np.int16) <= nearer + int(params.vote_margin), params.patch_px)
+    pool = _u8(matched)
+    # Patch sums, and the thresholds times the summed pixels' share of each patch: the
+    # comparisons of patch means, without a division. The templates' contrast is theirs alone,
+    # summed over the usable pixels; the image's distances over the matched ones.
+    usable_share, near_contrast = _patch_sums(usable, (contrast,), params.patch_px)
+    sharp = near_contrast >= params.min_template_contrast * usable_share
+    near_share, near_a, near_b = _patch_sums(pool, distances, params.patch_px)
+    near_margin = params.vote_margin * near_share
+    near_difference = near_b - near_a
+    raw_a = matched & sharp & matched_a & (near_difference >= near_margin)
+    raw_b = matched & sharp & matched_b & (near_difference <= -near_margin)
+    # The wide patches, only where the near ones leave something: most pairs need none.
+    soft = np.zeros_like(sharp)
+    if (~sharp & (usable > 0)).any() or (matched & ~(raw_a | raw_b)).any():
+        wide_usable_share, wide_contrast = _patch_sums(usable, (contrast,), params.wide_patch_px)
+        soft = wide_contrast >= params.min_wide_contrast * wide_usable_share
+    undecided = soft & matched & ~(raw_a | raw_b)
+    if undecided.any():
+        wide_share, wide_a, wide_b = _patch_sums(pool, distances, params.wide_patch_px)
+        wide_margin = (params.vote_margin * params.patch_px / params.wide_patch_px) * wide_share
+        wide_difference = wide_b - wide_a
+        raw_a |= undecided & (wide_a <= tolerance_a * wide_share) & (wide_difference >= wide_margin)
+        raw_b |= undecided & (wide_b <= tolerance_b * wide_share) & (wide_difference <= -wide_margin)
+    contrasted = _u8(sharp | soft)
+    candidate = cv2.bitwise_and(pool, contrasted)
+    raw_a_u8, raw_b_u8 = _u8(raw_a), _u8(raw_b)
+    votes_a = _open(raw_a_u8, params.coherence_px)
+    votes_b = _open(raw_b_u8, params.coherence_px)
     masks = {
         PixelLabel.BOUNDARY: cv2.bitwise_and(overlap, cv2.bitwise_not(usable)),
         PixelLabel.ALIKE: cv2.bitwise_and(usable, cv2.bitwise_not(contrasted)),
-        PixelLabel.NEITHER: cv2.bitwise_and(cv2.bitwise_and(usable, contrasted),
-                                            cv2.bitwise_not(matched)),
-        PixelLabel.AMBIGUOUS: cv2.bitwise_and(candidate, cv2.bitwise_not(cv2.bitwise_or(raw_a, raw_b))),
-        PixelLabel.INCOHERENT: cv2.bitwise_or(cv2.bitwise_xor(raw_a, votes_a),
-                                              cv2.bitwise_xor(raw_b, votes_b)),
+        PixelLabel.NEITHER: cv2.bitwise_and(cv2.bitwise_and(usable, contrasted), cv2.bitwise_not(pool)),
+        PixelLabel.AMBIGUOUS: cv2.bitwise_and(candidate, cv2.bitwise_not(cv2.bitwise_or(raw_a_u8, raw_b_u8))),
+        PixelLabel.INCOHERENT: cv2.bitwise_or(cv2.bitwise_xor(raw_a_u8, votes_a),
+                                              cv2.bitwise_xor(raw_b_u8, votes_b)),
         PixelLabel.VOTE_A: votes_a,
         PixelLabel.VOTE_B: votes_b,
     }
-    return masks, cv2.countNonZero(raw_a), cv2.countNonZero(raw_b)
+    return masks, cv2.countNonZero(raw_a_u8), cv2.countNonZero(raw_b_u8)
+
+
+def _mostly(condition: np.ndarray, patch_px: int) -> np.ndarray:
+    """Where ``condition`` holds for most of the patch_px² patch: for a condition ``d <= t``,
+    where the patch's median of d is within t (bool)."""
+    count = cv2.boxFilter(condition.view(np.uint8), cv2.CV_16U, (patch_px, patch_px), normalize=False,
+                          borderType=cv2.BORDER_REPLICATE)
+    return count > (patch_px * patch_px) // 2
+
+
+def _u8(condition: np.ndarray) -> np.ndarray:
+    """A bool array as a 0/255 uint8 mask, OpenCV's form."""
+    return condition.view(np.uint8) * np.uint8(255)
 
 
 def _decide(usable_px: int, votes_a: int, votes_b: int, raw_a: int, raw_b: int,
@@ -319,18 +432,13 @@ def _no_overlap_result() -> HierarchyResult:
                            conclusive=True, gain_a=(1.0, 1.0, 1.0), gain_b=(1.0, 1.0, 1.0))
 
 
-def _gain_samples(image: np.ndarray, view: ObjectView, other_mask: np.ndarray,
-                  max_samples: int) -> tuple[np.ndarray, np.ndarray]:
-    """Image and template colours (float32, Nx3) at up to ``max_samples`` pixels only this
-    object covers, on a regular grid, skipping template colours too dark for a stable ratio."""
-    stride = 2
-    while True:
-        own = view.mask[::stride, ::stride] & ~other_mask[::stride, ::stride]
-        if np.count_nonzero(own) <= max_samples or stride >= 64:
-            break
-        stride *= 2
-    seen = image[::stride, ::stride][own].astype(np.float32)
-    expected = view.appearance[::stride, ::stride][own].astype(np.float32)
+def _gain_sample_colours(image: np.ndarray, view: ObjectView, other_mask: np.ndarray,
+                         max_samples: int) -> tuple[np.ndarray, np.ndarray]:
+    """Image and template colours (float32, Nx3) at the object's own samples, skipping template
+    colours too dark for a stable ratio."""
+    ys, xs = _own_samples(view, other_mask, max_samples)
+    seen = image[ys, xs].astype(np.float32)
+    expected = view.appearance[ys, xs].astype(np.float32)
     bright = (expected >= 16.0).all(axis=1)
     return seen[bright], expected[bright]
 
@@ -346,7 +454,7 @@ def _light_gains(image: np.ndarray, view_a: ObjectView, view_b: ObjectView,
     object's gain is then the median ratio over its own pixels that match under the scene light,
     which allows for its own shading. An object with too few matching pixels keeps the scene light.
     """
-    samples = [_gain_samples(image, view, other.mask, params.max_gain_samples)
+    samples = [_gain_sample_colours(image, view, other.mask, params.max_gain_samples)
                for view, other in ((view_a, view_b), (view_b, view_a))]
     seen = np.concatenate([s for s, _ in samples])
     expected = np.concatenate([e for _, e in samples])
@@ -357,7 +465,12 @@ def _light_gains(image: np.ndarray, view_a: ObjectView, view_b: ObjectView,
     candidates = np.clip(candidates, *params.gain_limits)
     residual = _l1(seen[None] - candidates[:, None] * expected[None])
     inliers = np.count_nonzero(residual <= params.gain_inlier_tolerance, axis=1)
-    scene_gain = candidates[int(np.argmax(inliers))]
+    best = candidates[int(np.argmax(inliers))]
+    # The candidate is one noisy pixel's ratio (a few percent off); the light is the median ratio
+    # of every pixel it explains — what an object too hidden to measure its own is lit by.
+    explained = _l1(seen - best * expected) <= params.gain_inlier_tolerance
+    scene_gain = best if np.count_nonzero(explained) < params.min_gain_samples else \
+        np.clip(np.median(seen[explained] / expected[explained], axis=0), *params.gain_limits)
     gains = []
     for object_seen, object_expected in samples:
         residual = _l1(object_seen - scene_gain * object_expected)
@@ -397,37 +510,166 @@ def _open(mask_u8: np.ndarray, side_px: int) -> np.ndarray:
     return cv2.morphologyEx(mask_u8, cv2.MORPH_OPEN, _square(side_px))
 
 
-def _colour_range(appearance: np.ndarray, margin_px: int,
-                  gain: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Per-pixel, per-channel [low, high] of the template over its (2m+1)² window, lit by gain.
+@dataclass(frozen=True)
+class _TemplateFit:
+    """How one template is brought onto the frame: shifted by ``shift_yx`` [px] (the template's
+    pixel (y + dy, x + dx) is compared with the frame's (y, x)), lit by ``gain`` (per channel),
+    and matched up to ``tolerance`` (the patch-mean L1 distance its own pixels stay within)."""
 
-    Only pixels of the eroded overlap are read afterwards, and their windows lie inside both
-    masks, so whatever the appearance holds outside the object's region never enters a range.
+    shift_yx: tuple[int, int]
+    gain: np.ndarray
+    tolerance: float
+
+
+def _fit_template(image: np.ndarray, view: ObjectView, other_mask: np.ndarray, gain: np.ndarray,
+                  params: HierarchyParams) -> _TemplateFit:
+    """Shift, gain and tolerance of ``view``'s template from the pixels only it covers.
+
+    The shift is the one of the (2m+1)² shifts, m = boundary_margin_px, whose truncated L1
+    residual over those pixels is least (no shift unless one is better by ``shift_gain`` grey
+    levels a pixel: flat regions do not say). The tolerance is ``tolerance_factor`` times the
+    median residual there, at least ``min_match_tolerance``. With fewer than ``min_gain_samples``
+    such pixels (an object inside the other's region), the shift is fitted over its whole region
+    (the other object shows over part of it, which no shift explains) and the tolerance is
+    ``match_tolerance``.
     """
-    low, high = appearance, appearance
-    if margin_px > 0:
-        window = _square(2 * margin_px + 1)
-        low, high = cv2.erode(appearance, window), cv2.dilate(appearance, window)
+    ys, xs = _own_samples(view, other_mask, params.max_gain_samples)
+    alone = ys.size >= params.min_gain_samples
+    if not alone:  # inside the other's region: its whole region, where it shows in part
+        ys, xs = _own_samples(view, np.zeros_like(other_mask), params.max_gain_samples)
+    height, width = view.mask.shape
+    seen = image[ys, xs].astype(np.float32)
+    truncation = 2.0 * params.gain_inlier_tolerance
+    margin = params.boundary_margin_px
+    shifts = np.array(sorted(((dy, dx) for dy in range(-margin, margin + 1) for dx in range(-margin, margin + 1)),
+                             key=lambda shift: abs(shift[0]) + abs(shift[1])))
+    rows = np.clip(ys[None] + shifts[:, :1], 0, height - 1)
+    cols = np.clip(xs[None] + shifts[:, 1:], 0, width - 1)
+    residuals = _l1(seen[None] - gain * view.appearance[rows, cols].astype(np.float32))
+    costs = np.minimum(residuals, truncation).mean(axis=1)
+    # Shifts nearest zero come first; a farther one must be better by shift_gain to be taken.
+    best = 0
+    for index in range(1, len(shifts)):
+        if costs[index] < costs[best] - params.shift_gain:
+            best = index
+    best_shift = (int(shifts[best, 0]), int(shifts[best, 1]))
+    best_residual = residuals[best]
+    inliers = best_residual[best_residual <= params.gain_inlier_tolerance]
+    if not alone or inliers.size < params.min_gain_samples:
+        return _TemplateFit(best_shift, gain, params.match_tolerance)
+    tolerance = max(params.min_match_tolerance, params.tolerance_factor * float(np.median(inliers)))
+    return _TemplateFit(best_shift, gain, tolerance)
+
+
+def _own_samples(view: ObjectView, other_mask: np.ndarray, max_samples: int) -> tuple[np.ndarray, np.ndarray]:
+    """Row and column indices of up to ``max_samples`` pixels only this object covers, on a grid."""
+    stride = 2
+    while True:
+        own = view.mask[::stride, ::stride] & ~other_mask[::stride, ::stride]
+        if np.count_nonzero(own) <= max_samples or stride >= 64:
+            break
+        stride *= 2
+    ys, xs = np.nonzero(own)
+    return ys * stride, xs * stride
+
+
+def _surroundings_palette(image: np.ndarray, union_mask: np.ndarray, occluder_mask: np.ndarray | None,
+                          params: HierarchyParams) -> np.ndarray:
+    """Up to ``palette_size`` colours (float32, Kx3) that show in a ring outside both regions,
+    ``surroundings_px`` (first, last) beyond them: the table, and whatever third body reaches
+    across the pair and beyond it — but the occluder's pixels, which match neither anyway (a
+    white hand beside them must not make a white egg's pixels a third body's). Each colour
+    stands for at least ``palette_share`` of the
+    ring's samples within ``palette_tolerance`` of it: the most common first, each the median
+    of the samples near it, which it then explains."""
+    first_px, last_px = params.surroundings_px
+    rows, cols = np.flatnonzero(union_mask.any(axis=1)), np.flatnonzero(union_mask.any(axis=0))
+    height, width = union_mask.shape
+    y0, y1 = max(rows[0] - last_px, 0), min(rows[-1] + last_px + 1, height)
+    x0, x1 = max(cols[0] - last_px, 0), min(cols[-1] + last_px + 1, width)
+    # On every other pixel: the ring is a sample, and a quarter of the pixels dilate 4x faster.
+    union = np.ascontiguousarray(union_mask[y0:y1:2, x0:x1:2]).view(np.uint8)
+    within_first = cv2.dilate(union, _square(first_px + 1))
+    ring = cv2.dilate(union, _square(last_px + 1)) > within_first
+    if occluder_mask is not None:
+        ring &= ~occluder_mask[y0:y1:2, x0:x1:2]
+    ys, xs = np.nonzero(ring)
+    if ys.size < params.min_gain_samples:
+        return np.zeros((0, 3), np.float32)
+    picks = np.linspace(0, ys.size - 1, min(params.palette_samples, ys.size)).astype(int)
+    colours = image[y0 + 2 * ys[picks], x0 + 2 * xs[picks]].astype(np.float32)
+    needed = params.palette_share * len(colours)
+    palette: list[np.ndarray] = []
+    while len(palette) < params.palette_size and len(colours) >= max(needed, 1):
+        alike = _l1(colours[:, None] - colours[None]) <= params.palette_tolerance
+        support = np.count_nonzero(alike, axis=1)
+        best = int(np.argmax(support))
+        if support[best] < needed:
+            break
+        centre = np.median(colours[alike[best]], axis=0)
+        palette.append(centre)
+        colours = colours[_l1(colours - centre) > params.palette_tolerance]
+    return np.array(palette, np.float32).reshape(-1, 3)
+
+
+def _palette_distance(pixels: np.ndarray, palette: np.ndarray) -> np.ndarray | None:
+    """Each pixel's L1 distance to the nearest palette colour (uint8, saturated), or None."""
+    if len(palette) == 0:
+        return None
+    nearest = None
+    for colour in np.clip(np.rint(palette), 0, 255):
+        # OpenCV's stubs take no scalar operand, OpenCV does
+        distance = _channel_sum(cv2.absdiff(pixels, (*map(float, colour), 0.0)))  # type: ignore[call-overload]
+        nearest = distance if nearest is None else cv2.min(nearest, distance)
+    return nearest
+
+
+def _window(array: np.ndarray, box: tuple[int, int, int, int], shift_yx: tuple[int, int]) -> np.ndarray:
+    """array[y0 + dy : y1 + dy, x0 + dx : x1 + dx], edge pixels repeated where that leaves the array."""
+    y0, y1, x0, x1 = box
+    dy, dx = shift_yx
+    height, width = array.shape[:2]
+    top, bottom = max(y0 + dy, 0), min(y1 + dy, height)
+    left, right = max(x0 + dx, 0), min(x1 + dx, width)
+    window = np.ascontiguousarray(array[top:bottom, left:right])
+    pads = (top - (y0 + dy), (y1 + dy) - bottom, left - (x0 + dx), (x1 + dx) - right)
+    if any(pads):
+        window = cv2.copyMakeBorder(window, *pads, cv2.BORDER_REPLICATE)
+    return window
+
+
+def _lit(appearance: np.ndarray, gain: np.ndarray) -> np.ndarray:
+    """The template's colours under the scene's light: each channel times its gain, saturated."""
     if np.allclose(gain, 1.0):
-        return low, high
-    light = np.diag(gain.astype(np.float32))
-    return cv2.transform(low, light), cv2.transform(high, light)
+        return appearance
+    table = np.clip(np.rint(np.arange(256, dtype=np.float32)[:, None] * gain[None, :]), 0, 255)
+    return cv2.LUT(appearance, table.astype(np.uint8).reshape(256, 1, 3))
 
 
-_SUM_CHANNELS = np.ones((1, 3), np.float32)
+def _distance(first: np.ndarray, second: np.ndarray) -> np.ndarray:
+    """L1 distance over RGB of two HxWx3 uint8 images, pixel by pixel, saturated at 255 (uint8)."""
+    return _channel_sum(cv2.absdiff(first, second))
 
 
-def _distance_to_range(pixels: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
-    """L1 distance over RGB from each pixel to its colour range [low, high], saturated at 255."""
-    per_channel = cv2.add(cv2.subtract(low, pixels), cv2.subtract(pixels, high))
-    return cv2.transform(per_channel, _SUM_CHANNELS)
+def _channel_sum(difference: np.ndarray) -> np.ndarray:
+    """An HxWx3 uint8 image's three channels summed, saturated at 255 (uint8): a 3-wide box sum
+    along each row of the interleaved channels, read at every pixel's middle channel — several
+    times faster than a per-pixel transform."""
+    interleaved = difference.reshape(difference.shape[0], -1)
+    summed = cv2.boxFilter(interleaved, cv2.CV_16U, (3, 1), normalize=False, borderType=cv2.BORDER_CONSTANT)
+    return cv2.convertScaleAbs(np.ascontiguousarray(summed[:, 1::3]))
 
 
-def _range_gap(low_a: np.ndarray, high_a: np.ndarray, low_b: np.ndarray,
-               high_b: np.ndarray) -> np.ndarray:
-    """L1 over RGB of the gap between two colour ranges, saturated at 255."""
-    per_channel = cv2.add(cv2.subtract(low_b, high_a), cv2.subtract(low_a, high_b))
-    return cv2.transform(per_channel, _SUM_CHANNELS)
+def _patch_sums(pool: np.ndarray, images: tuple[np.ndarray, ...],
+                patch_px: int) -> tuple[np.ndarray, ...]:
+    """Over each pixel's patch_px² patch: the share of it in the ``pool`` (0/255), and each
+    uint8 image's mean over the patch's pool pixels times that share (float32 each) — so that
+    mean >= t is sum >= t x share."""
+    size = (patch_px, patch_px)
+    share = cv2.boxFilter(pool, cv2.CV_32F, size, borderType=cv2.BORDER_CONSTANT) * np.float32(1.0 / 255.0)
+    sums = [cv2.boxFilter(cv2.bitwise_and(image, pool), cv2.CV_32F, size, borderType=cv2.BORDER_CONSTANT)
+            for image in images]
+    return (share, *sums)
 
 
 def _check_inputs(image: np.ndarray, view_a: ObjectView, view_b: ObjectView) -> None:

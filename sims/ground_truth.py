@@ -29,20 +29,11 @@ def true_relation(body_id_image: np.ndarray, body_a: int, mask_a: np.ndarray, bo
     overlap with no pixel away from its edge is contact, independent. None: the overlap exists
     but a third body hides all of it.
     """
-    overlap = mask_a & mask_b
-    if not overlap.any():
+    visible = visible_in_overlap_px(body_id_image, body_a, mask_a, body_b, mask_b,
+                                    link_image, links_a, links_b)
+    if visible is None:
         return Relation.INDEPENDENT
-    inner = cv2.erode(overlap.astype(np.uint8), np.ones((3, 3), np.uint8),
-                      borderType=cv2.BORDER_CONSTANT, borderValue=0).astype(bool)
-    if not inner.any():  # regions that only touch along an edge
-        return Relation.INDEPENDENT
-    shows_a, shows_b = body_id_image == body_a, body_id_image == body_b
-    if link_image is not None and links_a is not None:
-        shows_a &= np.isin(link_image, links_a)
-    if link_image is not None and links_b is not None:
-        shows_b &= np.isin(link_image, links_b)
-    seen_a = np.count_nonzero(_patches(inner & shows_a)) >= min_visible_px
-    seen_b = np.count_nonzero(_patches(inner & shows_b)) >= min_visible_px
+    seen_a, seen_b = (count >= min_visible_px for count in visible)
     if seen_a and seen_b:
         return Relation.MUTUAL
     if seen_a:
@@ -50,6 +41,29 @@ def true_relation(body_id_image: np.ndarray, body_a: int, mask_a: np.ndarray, bo
     if seen_b:
         return Relation.ONE_WAY_DOWN
     return None
+
+
+def visible_in_overlap_px(body_id_image: np.ndarray, body_a: int, mask_a: np.ndarray, body_b: int,
+                          mask_b: np.ndarray, link_image: np.ndarray | None = None,
+                          links_a: tuple[int, ...] | None = None,
+                          links_b: tuple[int, ...] | None = None) -> tuple[int, int] | None:
+    """How many pixels of the overlap show A, and B, as true_relation counts them (away from the
+    overlap's edge, in patches at least 3 px across) [px]; None when the regions do not overlap
+    away from their edges."""
+    overlap = mask_a & mask_b
+    if not overlap.any():
+        return None
+    inner = cv2.erode(overlap.astype(np.uint8), np.ones((3, 3), np.uint8),
+                      borderType=cv2.BORDER_CONSTANT, borderValue=0).astype(bool)
+    if not inner.any():  # regions that only touch along an edge
+        return None
+    shows_a, shows_b = body_id_image == body_a, body_id_image == body_b
+    if link_image is not None and links_a is not None:
+        shows_a &= np.isin(link_image, links_a)
+    if link_image is not None and links_b is not None:
+        shows_b &= np.isin(link_image, links_b)
+    return (int(np.count_nonzero(_patches(inner & shows_a))),
+            int(np.count_nonzero(_patches(inner & shows_b))))
 
 
 def _patches(mask: np.ndarray) -> np.ndarray:

@@ -20,7 +20,7 @@ import pybullet
 
 from perception.hierarchy import ObjectView, Relation
 from sims.camera import CameraSpec, Light, render, render_alone
-from sims.ground_truth import true_relation
+from sims.ground_truth import true_relation, visible_in_overlap_px
 
 SHEET_THICKNESS_M = 0.002
 _PALETTE_RGB = np.array([
@@ -102,7 +102,8 @@ class SheetPairCase:
     """A rendered case: the estimator's input, and the truth from the segmentation buffer.
 
     designed: the relation the scene was built for; truth: what the renderer shows (None when a
-    third body hides the whole overlap).
+    third body hides the whole overlap); visible_px: how many overlap pixels show A, and B, as
+    the truth counts them (0, 0 when the sheets do not overlap).
     """
 
     image: np.ndarray
@@ -110,6 +111,17 @@ class SheetPairCase:
     view_b: ObjectView
     designed: Relation
     truth: Relation | None
+    visible_px: tuple[int, int] = (0, 0)
+
+    def clear(self, min_side_px: int) -> bool:
+        """Whether the truth is there to be seen: known, and each side it names showing at least
+        ``min_side_px`` pixels of the overlap (an apart pair is always clear)."""
+        if self.truth is None:
+            return False
+        needs_a = self.truth in (Relation.ONE_WAY_UP, Relation.MUTUAL)
+        needs_b = self.truth in (Relation.ONE_WAY_DOWN, Relation.MUTUAL)
+        return (not needs_a or self.visible_px[0] >= min_side_px) and \
+            (not needs_b or self.visible_px[1] >= min_side_px)
 
 
 class SheetPairRenderer:
@@ -157,6 +169,7 @@ class SheetPairRenderer:
         frame = render(self._client, self.camera)
         assert frame.body_id is not None  # render() segments
         truth = true_relation(frame.body_id, body_a, view_a.mask, body_b, view_b.mask)
+        visible = visible_in_overlap_px(frame.body_id, body_a, view_a.mask, body_b, view_b.mask)
 
         image = frame.rgb
         if perturbations.noise_sigma > 0:
@@ -167,7 +180,7 @@ class SheetPairRenderer:
             view_a = _shifted(view_a, *rng.integers(-shift, shift + 1, size=2))
             view_b = _shifted(view_b, *rng.integers(-shift, shift + 1, size=2))
         return SheetPairCase(image=image, view_a=view_a, view_b=view_b, designed=relation,
-                             truth=truth)
+                             truth=truth, visible_px=visible or (0, 0))
 
     def _add_sheets(self, rng: np.random.Generator, relation: Relation, colour_a: np.ndarray,
                     colour_b: np.ndarray) -> tuple[int, int]:

@@ -196,6 +196,68 @@ def test_fully_hidden_overlap_is_inconclusive():
     assert result.votes_a_px == result.votes_b_px == 0
 
 
+def printed_view(mask: np.ndarray, paper_rgb: tuple[int, int, int], rng: np.random.Generator,
+                 marks: int = 30) -> ObjectView:
+    """A light paper with dark marks a letter wide, as print looks from the head camera."""
+    view = flat_view(mask, np.array(paper_rgb, np.uint8))
+    rows, cols = np.nonzero(mask)
+    for _ in range(marks):
+        top, left = int(rng.integers(rows.min(), rows.max() - 4)), int(rng.integers(cols.min(), cols.max() - 5))
+        view.appearance[top:top + 3, left:left + 4] = (40, 30, 30)
+    view.appearance[~mask] = 0
+    return view
+
+
+def test_near_shades_of_paper_are_told_apart_over_the_wide_patch():
+    """Two papers 18 grey levels apart under sigma-8 noise: no 5x5 patch can tell, a 15x15 one can."""
+    paper_a = flat_view(RED_SHEET.mask, np.array([225, 205, 196], np.uint8))
+    paper_b = flat_view(GREEN_SHEET.mask, np.array([225, 205, 214], np.uint8))
+    image = with_noise(compose(paper_b, paper_a), np.random.default_rng(4), 8.0)
+    result = estimate_hierarchy(image, paper_a, paper_b)
+    assert result.relation is Relation.ONE_WAY_UP and result.conclusive
+    narrow_only = HierarchyParams(min_wide_contrast=255.0)
+    assert not estimate_hierarchy(image, paper_a, paper_b, narrow_only).conclusive
+
+
+def test_printed_templates_are_aligned_on_their_own_pixels():
+    rng = np.random.default_rng(5)
+    print_a = printed_view(RED_SHEET.mask, (230, 200, 200), rng)
+    print_b = printed_view(GREEN_SHEET.mask, (215, 225, 205), rng)
+    image = with_noise(compose(print_a, print_b), rng, 8.0)
+    result = estimate_hierarchy(image, shifted(print_a, 1, -2), shifted(print_b, -2, 0))
+    assert result.relation is Relation.ONE_WAY_DOWN and result.conclusive
+    assert result.shift_a_yx == (1, -2) and result.shift_b_yx == (-2, 0)  # as each view is off
+
+
+def test_third_body_like_a_sheet_but_reaching_beyond_the_pair_does_not_vote():
+    """A bar the colour of B's paper lies across A (which is on top) and out past both regions:
+    the colours around the pair explain it as well as B does, so it is no evidence of B."""
+    paper_a = flat_view(RED_SHEET.mask, np.array([200, 60, 60], np.uint8))
+    paper_b = flat_view(GREEN_SHEET.mask, np.array([200, 200, 205], np.uint8))
+    image = compose(paper_b, paper_a)
+    bar = rectangle(55, 68, 30, 160)
+    image[bar] = (198, 202, 204)
+    image = with_noise(image, np.random.default_rng(6), 8.0)
+    result = estimate_hierarchy(image, paper_a, paper_b)
+    assert result.relation is Relation.ONE_WAY_UP
+    labels = result.label_image(image.shape[:2])
+    assert not np.any(labels[bar] == PixelLabel.VOTE_B)
+    without_surroundings = HierarchyParams(palette_size=0)
+    assert estimate_hierarchy(image, paper_a, paper_b, without_surroundings).relation is Relation.MUTUAL
+
+
+def test_tolerance_is_measured_on_the_objects_own_pixels_and_defaults_without_them():
+    image = with_noise(compose(GREEN_SHEET, RED_SHEET), np.random.default_rng(7), 8.0)
+    result = estimate_hierarchy(image, RED_SHEET, GREEN_SHEET)
+    params = HierarchyParams()
+    assert params.min_match_tolerance <= result.tolerance_a < params.match_tolerance
+    inside = flat_view(rectangle(60, 75, 70, 90), RED_RGB)  # wholly inside B's region: no own pixels
+    image = with_noise(compose(GREEN_SHEET, inside), np.random.default_rng(7), 8.0)
+    result = estimate_hierarchy(image, inside, GREEN_SHEET)
+    assert result.tolerance_a == params.match_tolerance
+    assert result.relation is Relation.ONE_WAY_UP
+
+
 # --- bad input -------------------------------------------------------------------------------
 
 def test_wrong_image_dtype_names_image():
@@ -233,6 +295,10 @@ def test_appearance_of_another_shape_names_the_view():
     ({"match_tolerance": 200.0, "vote_margin": 80.0}, "must be at most 255"),
     ({"gain_limits": (1.2, 2.0)}, "gain_limits must satisfy"),
     ({"min_side_fraction": 1.5}, r"min_side_fraction must be in \[0, 1\]"),
+    ({"patch_px": 4}, "patch_px must be an odd int of at least 3"),
+    ({"wide_patch_px": 3}, "wide_patch_px must be at least patch_px"),
+    ({"surroundings_px": (8, 8)}, "surroundings_px must be"),
+    ({"tolerance_factor": 0.0}, "tolerance_factor must be positive"),
 ])
 def test_invalid_params_are_refused_with_the_name(change, message):
     with pytest.raises(ValueError, match=message):

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from perception.hierarchy import Relation, estimate_hierarchy
-from sims.sheet_pairs import ALL_PERTURBATIONS, CLEAN, SheetPairRenderer
+from sims.sheet_pairs import ALL_PERTURBATIONS, CLEAN, LOOK_CLASSES, SheetPairRenderer
 
 CASES_PER_RELATION = 5
 SINGLE_PERTURBATIONS = {
@@ -57,3 +57,19 @@ def test_all_perturbations_together_at_least_95_percent(renderer):
         render_set(renderer, ALL_PERTURBATIONS, seed=14)
     right = sum(estimate_hierarchy(c.image, c.view_a, c.view_b).relation is c.truth for c in cases)
     assert right >= 0.95 * len(cases)
+
+
+@pytest.mark.parametrize("index, name", list(enumerate(LOOK_CLASSES)))
+def test_every_look_class_is_named_right_where_the_truth_is_there_to_be_seen(renderer, index, name):
+    """Printed paper on a near shade, one colour in two textures, photographs: with every
+    perturbation, each case whose truth shows at least 45 px a side is named right (bench/
+    hierarchy.py has the rates over many more)."""
+    perturbations = dataclasses.replace(ALL_PERTURBATIONS, textured=False)
+    rng = np.random.default_rng([31, index])
+    cases = [renderer.render_case(rng, relation, perturbations, LOOK_CLASSES[name])
+             for relation in Relation for _ in range(4)]
+    clear = [case for case in cases if case.clear(45)]
+    assert len(clear) >= 14
+    named = [(case.truth, estimate_hierarchy(case.image, case.view_a, case.view_b)) for case in clear]
+    assert [(truth, result.relation) for truth, result in named
+            if not result.conclusive or result.relation is not truth] == []

@@ -3,7 +3,7 @@
 import numpy as np
 
 from perception.hierarchy import Relation
-from sims.ground_truth import true_relation
+from sims.ground_truth import true_relation, visible_in_overlap_px
 
 
 def masks():
@@ -65,3 +65,16 @@ def test_disjoint_masks_are_independent():
     b[:] = False
     b[20:, 20:] = True
     assert true_relation(np.zeros((24, 24), int), 1, a, 2, b) is Relation.INDEPENDENT
+
+
+def test_visible_pixels_count_each_body_as_the_truth_does():
+    a, b = masks()
+    seen = painted(a, b, 1)
+    seen[9:12, 9:15] = 2
+    shows_a, shows_b = visible_in_overlap_px(seen, 1, a, 2, b)
+    assert shows_b == 18  # the 3x6 patch of B
+    assert shows_a == 36 - 18  # the rest of the 6x6 overlap away from its edge
+    seen[10:12, 9:15] = 1  # B's patch narrowed to a 1 px row: too thin to count
+    assert visible_in_overlap_px(seen, 1, a, 2, b)[1] == 0
+    b[:] = False
+    assert visible_in_overlap_px(seen, 1, a, 2, b) is None
