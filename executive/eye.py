@@ -8,7 +8,7 @@ so in the logs). The relation and δ always come from perception on the camera f
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -26,6 +26,10 @@ PERCEPTION_PERIOD_S = 0.2  # tracked regions are updated from a frame this often
 # ones, bench/tracking.py): at the default 2 px the thin strip where an egg just rests on the
 # blade's edge is all margin and votes nothing.
 CHECK_HIERARCHY = HierarchyParams(boundary_margin_px=1)
+# What a pair hides of each other, for the tracker: without the third-body test, whose ring of
+# surroundings takes in the robot's hand (a check masks it; the tracker follows what it holds),
+# and a pale soap beside a pale hand would be "hidden" wherever it shows.
+TRACKING_HIERARCHY = replace(CHECK_HIERARCHY, palette_size=0)
 
 
 # A tracked region in sight whose best pose explains less than this of the frame is lost, not
@@ -81,6 +85,7 @@ class Eye:
         self.frames_taken = 0
         self.pinhole = world.camera
         self._hidden: dict[str, np.ndarray] = {}
+        self._robot: np.ndarray | None = None  # where the robot's links are in the last tracked frame
 
     def view(self, region: str) -> ObjectView:
         if self.tracking is not None:
@@ -96,8 +101,10 @@ class Eye:
         """A frame; tracked regions follow into it, and what each pair hides of the other
         (from the hierarchy at this frame) is kept for the next frame's non-shielded scoring."""
         frame = self.frame()
+        self._robot = None
         if self.tracking is not None:
-            self.tracking.step(frame, self._hidden)
+            self._robot = self.world.robot_mask()
+            self.tracking.step(frame, self._hidden, self._robot)
             self._hidden = self._occlusions(frame)
         return frame
 
@@ -108,7 +115,7 @@ class Eye:
             view_a, view_b = self.view(region_a), self.view(region_b)
             if not view_a.mask.any() or not view_b.mask.any():
                 continue
-            result = estimate_hierarchy(image, view_a, view_b, self.params)
+            result = estimate_hierarchy(image, view_a, view_b, TRACKING_HIERARCHY)
             for region, mask in zip((region_a, region_b), result.hidden_masks(image.shape[:2])):
                 hidden[region] = hidden[region] | mask if region in hidden else mask
         return hidden
@@ -124,7 +131,8 @@ class Eye:
                                self._save(frame, None, None, None, f"{label}: cannot tell, {unseen}"),
                                cannot_tell=unseen)
         # The robot's own links vote for neither region: a white hand is not a white envelope.
-        result = estimate_hierarchy(frame, view_a, view_b, self.params, occluder_mask=self.world.robot_mask())
+        robot = self._robot if self._robot is not None else self.world.robot_mask()
+        result = estimate_hierarchy(frame, view_a, view_b, self.params, occluder_mask=robot)
         if not result.conclusive:
             reason = (f"the votes do not decide ({result.votes_a_px} px for {region_a}, {result.votes_b_px} px "
                       f"for {region_b} of {result.usable_px} usable)")

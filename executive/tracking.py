@@ -65,17 +65,20 @@ class DeformableRegion:
         self.view = template
         self._centroid0 = np.argwhere(template.mask).mean(0)
 
-    def step(self, image: np.ndarray, candidate_shifts_px: list[np.ndarray]) -> ObjectView:
+    def step(self, image: np.ndarray, candidate_shifts_px: list[np.ndarray],
+             robot_mask: np.ndarray | None = None) -> ObjectView:
         """Cut the region from a prior: the last region staying put or moving as something held
         under it moved, whichever lands its expected colours where the image shows them —
         unless a search within ``search_radius_px`` of those finds a clearly better match (the
         egg slid off the blade). Matching where the colours lie, not only which, keeps the egg's
-        region off the white hand: the hand has no yolk."""
+        region off the white hand: the hand has no yolk; and ``robot_mask`` (HxW bool, the
+        robot's links drawn at its joints) is never the object: while the blade covers the egg,
+        the white hand beside it is not a better match."""
         expected = self._expected_labels()
 
         def best(radius_px: int) -> tuple[np.ndarray, float]:
             found = [best_label_match_shift(image, self.view.mask, expected, self.colours, self._tolerance,
-                                            radius_px, centre)
+                                            radius_px, centre, robot_mask)
                      for centre in [np.zeros(2), *candidate_shifts_px]]
             return max(found, key=lambda shift_and_share: shift_and_share[1])
 
@@ -84,7 +87,7 @@ class DeformableRegion:
         prior = self._shifted(searched if searched_share > share + self.search_margin else shift)
         if not prior.any():
             return self.view
-        region = segment_deformable(image, prior, colours=self.colours)
+        region = segment_deformable(image, prior, colours=self.colours, excluded=robot_mask)
         ratio = np.count_nonzero(region) / np.count_nonzero(self.template.mask)
         if not 1.0 / self.max_area_ratio <= ratio <= self.max_area_ratio:
             region = prior
@@ -143,8 +146,12 @@ class RegionTracking:
         follower = self.followers[name]
         return follower.view if isinstance(follower, DeformableRegion) else follower.estimate.view
 
-    def step(self, image: np.ndarray, hidden: dict[str, np.ndarray]) -> None:
-        """Follow every region into ``image``; ``hidden``: where each was covered last frame.
+    def step(self, image: np.ndarray, hidden: dict[str, np.ndarray], robot_mask: np.ndarray | None = None) -> None:
+        """Follow every region into ``image``; ``hidden``: where each was covered last frame;
+        ``robot_mask``: where the robot's links are in this frame (HxW bool, from its model at its
+        joints) — no deformable region is cut on them. (Planar regions are scored on them: a
+        held sheet's particles, shielded under the hand frame after frame, would spread along
+        its path by the grip-slip hypotheses that only the image prunes.)
 
         Planar regions go first; a deformable one may then be carried by a held region it lay
         on (the egg by the blade in the hand under it) before it is cut anew.
@@ -164,7 +171,7 @@ class RegionTracking:
         in_hand = [name for name in planar if self.regions[name][0] in hands]
         for name, follower in self.followers.items():
             if isinstance(follower, DeformableRegion):
-                follower.step(image, self._carrier_shifts_px(before, name, in_hand))
+                follower.step(image, self._carrier_shifts_px(before, name, in_hand), robot_mask)
         self._tool_poses = hands
 
     def _carrier_shifts_px(self, before: dict[str, np.ndarray], name: str,
@@ -180,3 +187,4 @@ def carrier_shift_px(region: np.ndarray, carrier_before: np.ndarray, carrier_now
     if not np.count_nonzero(region & carrier_before) or not carrier_now.any():
         return None
     return (np.argwhere(carrier_now).mean(0) - np.argwhere(carrier_before).mean(0))[::-1]
+

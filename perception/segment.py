@@ -64,9 +64,11 @@ def near_colours(pixels: np.ndarray, colours: np.ndarray, tolerance: float) -> n
 
 def segment_deformable(image: np.ndarray, prior_mask: np.ndarray,
                        params: SegmentParams = SegmentParams(),
-                       colours: np.ndarray | None = None) -> np.ndarray:
+                       colours: np.ndarray | None = None,
+                       excluded: np.ndarray | None = None) -> np.ndarray:
     """The object's region (HxW bool) in ``image`` (HxWx3 uint8 RGB) near ``prior_mask``;
-    ``colours``: the object's reference colours (reference_colours), or None for no gate."""
+    ``colours``: the object's reference colours (reference_colours), or None for no gate;
+    ``excluded``: HxW bool, pixels known to show something else (the robot), never the object's."""
     if image.dtype != np.uint8 or image.ndim != 3 or image.shape[2] != 3:
         raise ValueError(f"image must be an HxWx3 uint8 array, got {image.dtype} {image.shape}")
     if prior_mask.shape != image.shape[:2] or prior_mask.dtype != bool:
@@ -79,6 +81,8 @@ def segment_deformable(image: np.ndarray, prior_mask: np.ndarray,
     top, left = max(rows.min() - margin, 0), max(cols.min() - margin, 0)
     bottom, right = min(rows.max() + margin + 1, image.shape[0]), min(cols.max() + margin + 1, image.shape[1])
     labels = trimap(prior_mask[top:bottom, left:right], params)
+    if excluded is not None:
+        labels[excluded[top:bottom, left:right]] = cv2.GC_BGD
     if not np.any(labels == cv2.GC_BGD):  # the crop met the image's edge all round
         labels[[0, -1], :] = cv2.GC_BGD
     background, foreground = np.zeros((1, 65), np.float64), np.zeros((1, 65), np.float64)
@@ -114,11 +118,13 @@ def colour_labels(image: np.ndarray, colours: np.ndarray, tolerance: float) -> n
 
 def best_label_match_shift(image: np.ndarray, mask: np.ndarray, expected_labels: np.ndarray,
                            colours: np.ndarray, tolerance: float, radius_px: int,
-                           centre_shift_px: np.ndarray = np.zeros(2)) -> tuple[np.ndarray, float]:
+                           centre_shift_px: np.ndarray = np.zeros(2),
+                           excluded: np.ndarray | None = None) -> tuple[np.ndarray, float]:
     """The shift (dx, dy) [px] within ±radius_px of ``centre_shift_px`` that moves ``mask`` onto
     the image where most of its pixels show the reference colour they are expected to
     (``expected_labels``: colour_labels of the region's expected appearance), and that share.
-    Where the colours lie matters, not only which: a white hand has no yolk in its middle.
+    Where the colours lie matters, not only which: a white hand has no yolk in its middle; and
+    ``excluded`` pixels (HxW bool: the robot's own links) show no reference colour at all.
     Ties go to the shift nearest the centre."""
     rows, cols = np.nonzero(mask)
     top, bottom, left, right = rows.min(), rows.max() + 1, cols.min(), cols.max() + 1
@@ -130,6 +136,8 @@ def best_label_match_shift(image: np.ndarray, mask: np.ndarray, expected_labels:
     if crop_bottom - crop_top < bottom - top or crop_right - crop_left < right - left:
         return np.asarray(centre_shift_px, float), 0.0  # the search window left the image
     labels = colour_labels(image[crop_top:crop_bottom, crop_left:crop_right], colours, tolerance)
+    if excluded is not None:
+        labels[excluded[crop_top:crop_bottom, crop_left:crop_right]] = -1
     window_mask, window_labels = mask[top:bottom, left:right], expected_labels[top:bottom, left:right]
     agreeing = None
     for k in range(len(colours)):

@@ -29,7 +29,7 @@ def test_cut_that_leaks_into_something_of_the_eggs_colour_keeps_the_last_region(
     leaked = np.zeros_like(template.mask)
     leaked[30:90, 40:150] = True
     cuts = iter([leaked, template.mask])
-    monkeypatch.setattr("executive.tracking.segment_deformable", lambda image, prior, colours: next(cuts))
+    monkeypatch.setattr("executive.tracking.segment_deformable", lambda image, prior, colours, excluded: next(cuts))
     region = DeformableRegion(template)
     assert np.array_equal(region.step(frame_with_egg(hand=True), []).mask, template.mask)  # last region kept
     assert np.array_equal(region.step(frame_with_egg(hand=False), []).mask, template.mask)  # a sound cut
