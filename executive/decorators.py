@@ -108,9 +108,14 @@ class PolicyLoop(py_trees.decorators.Decorator):
         return Status.RUNNING
 
     def _update(self, theta: np.ndarray, epsilon: float) -> tuple[np.ndarray, float]:
+        """The rule's update, Θ kept within the skill's bounds: a δ measured on a region that
+        went astray must not walk the aim off the table (the skill would refuse it anyway)."""
         bb = self.blackboard
         delta = None if bb.delta_m is None else np.asarray(bb.delta_m, float)
-        return self.rule.update(theta, epsilon, bb.relation, delta, self.step.params)
+        theta, epsilon = self.rule.update(theta, epsilon, bb.relation, delta, self.step.params)
+        if self.step.theta_bounds is not None:
+            theta = np.clip(theta, *self.step.theta_bounds)
+        return theta, epsilon
 
     def _publish(self, theta: np.ndarray, epsilon: float) -> None:
         """Keep Θ and ε as learnt, here and on the blackboard (``theta_learnt``, ``epsilon_learnt``)."""

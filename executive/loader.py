@@ -482,8 +482,11 @@ def _step(node: Located, reading: _Reading, prefix: str) -> StepSpec:
         if lower in params and params[lower] > params[upper]:
             raise fields.get("params", node).error(f"{lower} = {params[lower]} exceeds {upper} = {params[upper]}")
     step_id = prefix + (_item_id(fields["id"]) if "id" in fields else template.name)
+    contract = scene.contracts.get(skill)
+    bounds = None if contract is None or contract.theta is None else (contract.theta.low, contract.theta.high)
     step = StepSpec(id=step_id, template=template, bindings=bindings, skill=skill, recovery=recovery,
-                    params=params, delta=delta, source=_source(node), theta_from=theta_from)
+                    params=params, delta=delta, source=_source(node), theta_from=theta_from,
+                    theta_bounds=bounds)
     reading.steps.setdefault(step_id, step)
     return step
 

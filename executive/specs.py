@@ -103,7 +103,8 @@ class DeltaSpec:
 class StepSpec:
     """An operation instance in a task: a template with roles bound to scene regions.
     theta_from: the id of an earlier step whose learnt Θ (and ε) this one starts from, instead
-    of its own Θ0 (``theta0: {from: ID}``; that step's Θ0 if it never ran)."""
+    of its own Θ0 (``theta0: {from: ID}``; that step's Θ0 if it never ran). theta_bounds: the
+    (low, high) every entry of Θ must stay in, from the skill's contract (None: not known)."""
 
     id: str
     template: OpTemplate
@@ -114,6 +115,7 @@ class StepSpec:
     delta: DeltaSpec
     source: Source
     theta_from: str | None = None
+    theta_bounds: tuple[float, float] | None = None
 
 
 @dataclass(frozen=True)

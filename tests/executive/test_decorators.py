@@ -82,6 +82,18 @@ def test_alg1_updates_theta_by_each_delta_until_aligned():
     assert [record["relation"] for record in loop.attempts] == ["independent", "one_way_down", "one_way_down"]
 
 
+def test_alg1_keeps_theta_within_the_skills_bounds():
+    """A δ of 40 cm (a region gone astray) would aim the blade off the table: Θ stops at the
+    bound the skill's contract declares."""
+    step = replace(make_step("scoop", theta0=0.0, eta=1.0, max_attempts=3), theta_bounds=(-0.15, 0.15))
+    context = RunContext(world=FakeWorld(), eye=None)
+    script = [(Relation.INDEPENDENT, [0.4], Status.FAILURE), (Relation.INDEPENDENT, [-0.1], Status.FAILURE),
+              (Relation.ONE_WAY_DOWN, [0.0], Status.SUCCESS)]
+    loop = PolicyLoop("loop", ScriptedAttempt(step, script), step, context)
+    tick_until_done(loop, context)
+    assert [record.get("theta_next") for record in loop.attempts] == [[-0.15], pytest.approx([-0.05]), None]
+
+
 def test_alg2_steps_theta_by_epsilon_the_way_the_state_says():
     step = make_step("insert", theta0=-6.0, eta=0.0, epsilon0=3.0, eta_epsilon=0.5, epsilon_min=0.5)
     context = RunContext(world=FakeWorld(), eye=None)

@@ -35,6 +35,12 @@ def test_every_task_loads_and_builds_a_py_trees_tree(path):
     py_trees.blackboard.Blackboard.clear()
 
 
+def test_each_step_carries_its_skills_bounds_on_theta():
+    steps = {step.id: step for step in load_task(TREES / "tasks" / "serve_egg.yaml").steps}
+    assert steps["scoop"].theta_bounds == (-0.15, 0.15)  # the scoop skill's contract
+    assert steps["lift"].theta_bounds == (0.0, 0.2)
+
+
 GOOD_STEP = """  - op: scoop
     bind: {A: spatula.blade, B: egg, C: pan}
     skill: scoop
