@@ -121,16 +121,22 @@ def summarise(records: list[dict], task_name: str, recovery: bool) -> dict:
         "cannot_tell": sum(bool(c.get("cannot_tell")) for r in records for c in r["checks"]),
         "cannot_tell_seeds": cannot_tell,
         "crashes": sum(r["status"] in ("crash", "error") for r in records),
-        "median_delta_error_mm": _median_delta_error_mm(checks),
+        **_delta_errors(checks),
     }
 
 
-def _median_delta_error_mm(checks: list[dict]) -> float | None:
-    """|δ − δ from rendered regions| over the checks that measured δ, median [mm]."""
-    errors = [float(np.linalg.norm(np.subtract(c["delta_m"], c["true_delta_m"])))
-              for c in checks if c.get("goal") != "accompany" and c.get("true_delta_m") is not None
-              and len(c["delta_m"]) == len(c["true_delta_m"])]
-    return round(1e3 * float(np.median(errors)), 2) if errors else None
+def _delta_errors(checks: list[dict]) -> dict:
+    """|δ − δ from rendered regions| over the checks that measured δ [mm]: its median and 95th
+    percentile, and the share of those checks whose bound covered it (None without any)."""
+    measured = [c for c in checks if c.get("goal") != "accompany" and c.get("true_delta_m") is not None
+                and len(c["delta_m"]) == len(c["true_delta_m"])]
+    errors = np.array([float(np.linalg.norm(np.subtract(c["delta_m"], c["true_delta_m"]))) for c in measured])
+    if not len(errors):
+        return {"median_delta_error_mm": None, "p95_delta_error_mm": None, "delta_within_bound": None}
+    bounds = np.array([c.get("delta_bound_m") or 0.0 for c in measured])
+    return {"median_delta_error_mm": round(1e3 * float(np.median(errors)), 2),
+            "p95_delta_error_mm": round(1e3 * float(np.percentile(errors, 95)), 2),
+            "delta_within_bound": round(float(np.mean(errors <= bounds)), 3)}
 
 
 def run_bench(task_path: Path, options: BenchOptions) -> dict:
@@ -177,7 +183,10 @@ def table(summary: dict) -> str:
     rows += [(f"  when truly {state}", f"{v['agreement']:.1%} of {v['checks']}")
              for state, v in summary["estimator_agreement_by_true_state"].items()]
     if summary["median_delta_error_mm"] is not None:
-        rows.append(("δ against rendered regions", f"median error {summary['median_delta_error_mm']} mm"))
+        rows.append(("δ against rendered regions",
+                     f"median error {summary['median_delta_error_mm']} mm, 95th percentile "
+                     f"{summary['p95_delta_error_mm']} mm; within its bound in "
+                     f"{100 * summary['delta_within_bound']:.0f} % of the checks"))
     rows += [("false successes (tree: done; world: not)", _seeds(summary, "false_success")),
              ("false failures (tree: failed; world: done)", _seeds(summary, "false_failure")),
              ("checks that could not tell", _seeds(summary, "cannot_tell"))]

@@ -53,13 +53,17 @@ def test_a_trial_that_crashes_is_a_failure_with_its_reason(tmp_path):
     assert list(summary["failures"].values()) == [1]
 
 
-def test_summary_reports_the_median_delta_error_against_rendered_regions():
-    def check(delta, true_delta):
-        return {"relation": "one_way_up", "true_relation": "one_way_up", "delta_m": delta, "true_delta_m": true_delta}
+def test_summary_reports_the_delta_error_against_rendered_regions_and_how_often_its_bound_covers_it():
+    def check(delta, true_delta, bound_m=0.006):
+        return {"relation": "one_way_up", "true_relation": "one_way_up", "delta_m": delta, "true_delta_m": true_delta,
+                "delta_bound_m": bound_m}
     record = {"seed": 0, "status": "success", "success": True, "tree_success": True, "reason": "",
               "attempts": {"cover": 3}, "checks": [check([0.003, 0.004], [0.0, 0.0]), check([0.0, 0.0], [0.0, 0.0]),
                                                    check([0.01, 0.0], [0.0, 0.0]), check([], None)]}
-    assert summarise([record], "t", True)["median_delta_error_mm"] == 5.0
+    summary = summarise([record], "t", True)
+    assert summary["median_delta_error_mm"] == 5.0
+    assert summary["p95_delta_error_mm"] == 9.5  # errors 5, 0 and 10 mm
+    assert summary["delta_within_bound"] == round(2 / 3, 3)  # the 10 mm error exceeds its 6 mm bound
 
 
 def test_killed_bench_keeps_every_trial_it_finished(tmp_path):
