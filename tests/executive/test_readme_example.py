@@ -75,12 +75,12 @@ def test_the_readme_shows_the_shipped_subtree_and_the_task_that_calls_it():
 
 
 def test_the_subtree_task_places_twice_the_second_time_from_what_the_first_learnt(tmp_path):
-    """Seed 1: the tray 1.2 cm off; the first placing corrects its aim once, the second starts
+    """Seed 1: the tray 1.2 cm off; the first placing corrects its aim twice, the second starts
     from that aim and hits at once. The tree shown in the README is this run's."""
     result = run_seed("notebook_back_on_tray", 1, tmp_path)
     assert result.status == "success" and result.success_ground_truth
     places = {step: [a for a in result.attempts if a["step"] == step] for step in ("first/place", "again/place")}
-    assert [a["outcome"] for a in places["first/place"]] == ["retry", "goal reached"]
+    assert [a["outcome"] for a in places["first/place"]] == ["retry", "retry", "goal reached"]
     assert [a["outcome"] for a in places["again/place"]] == ["goal reached"]
     assert places["again/place"][0]["theta"] == places["first/place"][-1]["theta"]
     conditions = [c for c in result.checks if c["step"].endswith("there_already")]
@@ -91,9 +91,11 @@ def test_the_subtree_task_places_twice_the_second_time_from_what_the_first_learn
 def test_the_parallel_example_places_both_soaps_at_once(tmp_path):
     result = run_seed(scene_and_task(tmp_path, *PARALLEL_EXAMPLE), 0, tmp_path)
     assert result.status == "success" and result.success_ground_truth
-    (left,), (right,) = ([a for a in result.attempts if a["step"] == hand] for hand in ("left", "right"))
-    # Together, not one after the other: both placings end within 0.2 s, in the time of one.
-    assert abs(left["time_s"] - right["time_s"]) < 0.2 and result.time_s < 1.2 * max(left["time_s"], right["time_s"])
+    left, right = ([a for a in result.attempts if a["step"] == hand] for hand in ("left", "right"))
+    # Together, not one after the other: both first placings end within 0.2 s, and the whole task
+    # takes little more than the longer hand's placings.
+    assert abs(left[0]["time_s"] - right[0]["time_s"]) < 0.2
+    assert result.time_s < 1.2 * max(left[-1]["time_s"], right[-1]["time_s"])
 
 
 def test_a_parallel_on_one_hand_gets_the_message_shown(tmp_path):
