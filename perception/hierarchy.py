@@ -329,10 +329,12 @@ def _classify(overlap: np.ndarray, usable: np.ndarray, distances: tuple[np.ndarr
     and B, are matched; occluder: bool, pixels that match neither; surroundings: each pixel's
     distance to the colours around the pair (uint8), or None: a pixel they explain about as
     well as the nearer template (within vote_margin) matches neither — a third body reaching
-    over the pair looks like itself beyond it too. A pixel's evidence is the
-    mean over the matched pixels of its patch_px² patch; where that does not decide (the
-    templates differ too little there: a light paper on a paper of a near shade), the mean over
-    its wide_patch_px² patch, at a margin as much smaller as the noise of a wider mean is.
+    over the pair looks like itself beyond it too.
+
+    A pixel's evidence is the mean over the matched pixels of its patch_px² patch; where that
+    does not decide (the templates differ too little there: a light paper on a paper of a near
+    shade), the mean over its wide_patch_px² patch, at a margin as much smaller as the noise of
+    a wider mean is.
 
     Also returns the votes for A and for B before the coherence opening [px].
     """
