@@ -138,8 +138,9 @@ def accuracy_by_class(camera: CameraSpec, cases_per_relation: int, seed: int) ->
                     result = estimate_hierarchy(case.image, case.view_a, case.view_b)
                     outcome = "inconclusive" if not result.conclusive else \
                         "right" if result.relation is case.truth else "confidently_wrong"
-                    (clear if case.clear(CLEAR_SIDE_PX) else sliver)[outcome] += 1
-                    if outcome == "confidently_wrong" and case.clear(CLEAR_SIDE_PX):
+                    seen_clearly = case.clear(CLEAR_SIDE_PX)
+                    (clear if seen_clearly else sliver)[outcome] += 1
+                    if outcome == "confidently_wrong" and seen_clearly:
                         key = f"{case.truth.value}->{result.relation.value}"
                         mistakes[key] = mistakes.get(key, 0) + 1
             judged = sum(clear.values())

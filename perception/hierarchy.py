@@ -284,9 +284,11 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
     x0, x1 = max(cols[0] - margin, 0), min(cols[-1] + margin + 1, width)
     crop = np.s_[y0:y1, x0:x1]
 
-    gain_a, gain_b = _light_gains(image, view_a, view_b, params)
-    fit_a = _fit_template(image, view_a, view_b.mask, gain_a, params)
-    fit_b = _fit_template(image, view_b, view_a.mask, gain_b, params)
+    own_a = _own_samples(view_a, view_b.mask, params.max_gain_samples)
+    own_b = _own_samples(view_b, view_a.mask, params.max_gain_samples)
+    gain_a, gain_b = _light_gains(image, ((view_a, own_a), (view_b, own_b)), params)
+    fit_a = _fit_template(image, view_a, own_a, gain_a, params)
+    fit_b = _fit_template(image, view_b, own_b, gain_b, params)
 
     overlap_crop = cv2.compare(overlap[crop].view(np.uint8), 0, cv2.CMP_GT)  # type: ignore[call-overload]
     usable = _erode(overlap_crop, margin)
@@ -434,30 +436,31 @@ def _no_overlap_result() -> HierarchyResult:
                            conclusive=True, gain_a=(1.0, 1.0, 1.0), gain_b=(1.0, 1.0, 1.0))
 
 
-def _gain_sample_colours(image: np.ndarray, view: ObjectView, other_mask: np.ndarray,
-                         max_samples: int) -> tuple[np.ndarray, np.ndarray]:
-    """Image and template colours (float32, Nx3) at the object's own samples, skipping template
-    colours too dark for a stable ratio."""
-    ys, xs = _own_samples(view, other_mask, max_samples)
+def _gain_sample_colours(image: np.ndarray, view: ObjectView,
+                         own: tuple[np.ndarray, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """Image and template colours (float32, Nx3) at the object's own samples (rows, columns),
+    skipping template colours too dark for a stable ratio."""
+    ys, xs = own
     seen = image[ys, xs].astype(np.float32)
     expected = view.appearance[ys, xs].astype(np.float32)
     bright = (expected >= 16.0).all(axis=1)
     return seen[bright], expected[bright]
 
 
-def _light_gains(image: np.ndarray, view_a: ObjectView, view_b: ObjectView,
+def _light_gains(image: np.ndarray, views: tuple[tuple[ObjectView, tuple[np.ndarray, np.ndarray]], ...],
                  params: HierarchyParams) -> tuple[np.ndarray, np.ndarray]:
-    """Per-channel light gain (image / template) of each object's template.
+    """Per-channel light gain (image / template) of each object's template; ``views``: each
+    object's view and its own samples (_own_samples).
 
     Read where only that object's region is, where the camera sees the object itself or a third
     object. A third object can cover most of such a region, so a median would follow it; instead
     one scene light is chosen first, the candidate gain (from single pixels of both objects, and
-    no change at all) under which most of both objects' pixels match their templates. Each
-    object's gain is then the median ratio over its own pixels that match under the scene light,
-    which allows for its own shading. An object with too few matching pixels keeps the scene light.
+    no change at all) under which most of both objects' pixels match their templates, refined to
+    the median ratio of the pixels it explains. Each object's gain is then the median ratio
+    over its own pixels that match under the scene light, which allows for its own shading. An
+    object with too few matching pixels keeps the scene light.
     """
-    samples = [_gain_sample_colours(image, view, other.mask, params.max_gain_samples)
-               for view, other in ((view_a, view_b), (view_b, view_a))]
+    samples = [_gain_sample_colours(image, view, own) for view, own in views]
     seen = np.concatenate([s for s, _ in samples])
     expected = np.concatenate([e for _, e in samples])
     if len(seen) < params.min_gain_samples:
@@ -523,9 +526,10 @@ class _TemplateFit:
     tolerance: float
 
 
-def _fit_template(image: np.ndarray, view: ObjectView, other_mask: np.ndarray, gain: np.ndarray,
+def _fit_template(image: np.ndarray, view: ObjectView, own: tuple[np.ndarray, np.ndarray], gain: np.ndarray,
                   params: HierarchyParams) -> _TemplateFit:
-    """Shift, gain and tolerance of ``view``'s template from the pixels only it covers.
+    """Shift, gain and tolerance of ``view``'s template from the pixels only it covers (``own``:
+    their rows and columns, _own_samples).
 
     The shift is the one of the (2m+1)² shifts, m = boundary_margin_px, whose truncated L1
     residual over those pixels is least (no shift unless one is better by ``shift_gain`` grey
@@ -535,10 +539,10 @@ def _fit_template(image: np.ndarray, view: ObjectView, other_mask: np.ndarray, g
     (the other object shows over part of it, which no shift explains) and the tolerance is
     ``match_tolerance``.
     """
-    ys, xs = _own_samples(view, other_mask, params.max_gain_samples)
+    ys, xs = own
     alone = ys.size >= params.min_gain_samples
     if not alone:  # inside the other's region: its whole region, where it shows in part
-        ys, xs = _own_samples(view, np.zeros_like(other_mask), params.max_gain_samples)
+        ys, xs = _own_samples(view, None, params.max_gain_samples)
     height, width = view.mask.shape
     seen = image[ys, xs].astype(np.float32)
     truncation = 2.0 * params.gain_inlier_tolerance
@@ -563,11 +567,15 @@ def _fit_template(image: np.ndarray, view: ObjectView, other_mask: np.ndarray, g
     return _TemplateFit(best_shift, gain, tolerance)
 
 
-def _own_samples(view: ObjectView, other_mask: np.ndarray, max_samples: int) -> tuple[np.ndarray, np.ndarray]:
-    """Row and column indices of up to ``max_samples`` pixels only this object covers, on a grid."""
+def _own_samples(view: ObjectView, other_mask: np.ndarray | None,
+                 max_samples: int) -> tuple[np.ndarray, np.ndarray]:
+    """Row and column indices of up to ``max_samples`` pixels only this object covers (all of its
+    region when ``other_mask`` is None), on a grid."""
     stride = 2
     while True:
-        own = view.mask[::stride, ::stride] & ~other_mask[::stride, ::stride]
+        own = view.mask[::stride, ::stride]
+        if other_mask is not None:
+            own = own & ~other_mask[::stride, ::stride]
         if np.count_nonzero(own) <= max_samples or stride >= 64:
             break
         stride *= 2
