@@ -32,7 +32,10 @@ evidence:
    reaches across the pair shows beyond it too.
 5. Votes count only where they are spatially coherent (they survive a morphological opening of
    ``coherence_px``), and a side of the pair has evidence when its coherent votes reach
-   ``min_side_votes_px`` pixels and ``min_side_fraction`` of all coherent votes.
+   ``min_side_votes_px`` pixels and ``min_side_fraction`` of all coherent votes. A one-way
+   verdict (one side seen, the other not) is conclusive only if what could be the other side
+   is less than a side needs: the pixels that matched both templates without deciding, as
+   coherent as votes, and the other side's votes before the opening (a thin strip of it).
 
 All colour distances are L1 over RGB in grey levels, as in the paper, saturated at 255: every
 threshold lies below that, so the saturation never changes a decision.
@@ -208,8 +211,11 @@ class HierarchyResult:
     votes_a_px / votes_b_px: coherent votes for A (A visible) and B (B visible).
     ignored_px:  overlap pixels that did not vote, by reason (keys: the PixelLabel names
                  boundary, alike, neither, ambiguous, incoherent).
-    conclusive:  False when the overlap was large enough but no side had evidence; the relation
-                 is then the plain majority of whatever votes there were (or independent).
+    conclusive:  False when the overlap was large enough but no side had evidence (the relation
+                 is then the plain majority of whatever votes there were, or independent), or
+                 when one side had evidence and as many pixels as a side needs could be the
+                 other (undecided, or its votes too thin to be coherent); the relation is
+                 then the side seen.
     gain_a / gain_b: per-channel light gain (image / template) applied to each template.
     shift_a_yx / shift_b_yx: the shift each template was compared at (its pixel (y + dy, x + dx)
                  with the frame's (y, x)) [px].
@@ -307,8 +313,10 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
         cv2.bitwise_or(labels, cv2.bitwise_and(mask, int(label)), dst=labels)  # type: ignore[call-overload]
     count = {label: cv2.countNonZero(mask) for label, mask in masks.items()}
     usable_px = overlap_px - count[PixelLabel.BOUNDARY]
+    # Undecided pixels in a patch a side's vote could fill: what a one-way verdict cannot rule out.
+    undecided_px = cv2.countNonZero(_open(masks[PixelLabel.AMBIGUOUS], params.coherence_px))
     relation, conclusive = _decide(usable_px, count[PixelLabel.VOTE_A], count[PixelLabel.VOTE_B],
-                                   raw_a_px, raw_b_px, params)
+                                   raw_a_px, raw_b_px, undecided_px, params)
     return HierarchyResult(
         relation=relation, overlap_px=overlap_px, usable_px=usable_px,
         votes_a_px=count[PixelLabel.VOTE_A], votes_b_px=count[PixelLabel.VOTE_B],
@@ -406,9 +414,14 @@ def _u8(condition: np.ndarray) -> np.ndarray:
     return condition.view(np.uint8) * np.uint8(255)
 
 
-def _decide(usable_px: int, votes_a: int, votes_b: int, raw_a: int, raw_b: int,
+def _decide(usable_px: int, votes_a: int, votes_b: int, raw_a: int, raw_b: int, undecided_px: int,
             params: HierarchyParams) -> tuple[Relation, bool]:
-    """Relation from the vote counts; second value: whether the evidence was conclusive."""
+    """Relation from the vote counts; second value: whether the evidence was conclusive.
+
+    undecided_px: ambiguous pixels that survive the coherence opening. A one-way verdict says
+    the other side does not show; it is inconclusive when as many pixels as a side needs could
+    be that side: coherent pixels matching both templates, or the other side's own votes before
+    the opening (a strip too thin to survive it: a file's lip seen from afar)."""
     if usable_px < params.min_overlap_px:
         return Relation.INDEPENDENT, True
     total = votes_a + votes_b
@@ -417,9 +430,9 @@ def _decide(usable_px: int, votes_a: int, votes_b: int, raw_a: int, raw_b: int,
     if a_seen and b_seen:
         return Relation.MUTUAL, True
     if a_seen:
-        return Relation.ONE_WAY_UP, True
+        return Relation.ONE_WAY_UP, undecided_px < needed and raw_b < needed
     if b_seen:
-        return Relation.ONE_WAY_DOWN, True
+        return Relation.ONE_WAY_DOWN, undecided_px < needed and raw_a < needed
     # Too little coherent evidence: fall back on the plain majority of every vote cast.
     if raw_a == raw_b == 0:
         return Relation.INDEPENDENT, False

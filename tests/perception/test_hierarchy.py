@@ -196,6 +196,31 @@ def test_fully_hidden_overlap_is_inconclusive():
     assert result.votes_a_px == result.votes_b_px == 0
 
 
+def test_a_strip_of_the_hidden_side_too_thin_to_be_coherent_leaves_one_way_inconclusive():
+    """Green shows along the overlap's top edge, two usable rows deep (a file's lip from afar):
+    too thin for the opening, too many votes to rule green out."""
+    image = compose(GREEN_SHEET, RED_SHEET)
+    image[50:54, 60:100] = GREEN_RGB
+    result = estimate_hierarchy(image, RED_SHEET, GREEN_SHEET)
+    assert result.relation is Relation.ONE_WAY_UP and result.votes_b_px == 0
+    assert result.ignored_px["incoherent"] >= 15
+    assert not result.conclusive
+    assert estimate_hierarchy(compose(GREEN_SHEET, RED_SHEET), RED_SHEET, GREEN_SHEET).conclusive
+
+
+def test_a_coherent_patch_matching_both_templates_leaves_one_way_inconclusive():
+    """Two near shades; a 20x30 patch halfway between them could be the hidden sheet (its
+    middle, where even the wide patch sees nothing else)."""
+    grey_a = flat_view(RED_SHEET.mask, np.array([150, 150, 150], np.uint8))
+    bluish_b = flat_view(GREEN_SHEET.mask, np.array([150, 150, 190], np.uint8))
+    image = compose(bluish_b, grey_a)
+    assert estimate_hierarchy(image, grey_a, bluish_b).conclusive
+    image[55:75, 65:95] = (150, 150, 170)
+    result = estimate_hierarchy(image, grey_a, bluish_b)
+    assert result.relation is Relation.ONE_WAY_UP and result.ignored_px["ambiguous"] >= 15
+    assert not result.conclusive
+
+
 def printed_view(mask: np.ndarray, paper_rgb: tuple[int, int, int], rng: np.random.Generator,
                  marks: int = 30) -> ObjectView:
     """A light paper with dark marks a letter wide, as print looks from the head camera."""
