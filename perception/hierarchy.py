@@ -49,6 +49,10 @@ from dataclasses import dataclass, field
 import cv2
 import numpy as np
 
+# An HxWx3 uint8 image as its three HxW uint8 colour planes (R, G, B): OpenCV's per-plane
+# arithmetic is several times faster than its interleaved one here.
+Planes = tuple[np.ndarray, ...]
+
 
 class Relation(enum.Enum):
     """Hierarchical state of two image regions (paper, Fig. 3 and Eq. 7)."""
@@ -278,16 +282,15 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
         raise ValueError(f"occluder_mask must be a bool array of shape {image.shape[:2]}, got "
                          f"{occluder_mask.dtype} {occluder_mask.shape}")
     overlap = view_a.mask & view_b.mask
-    rows = np.flatnonzero(overlap.any(axis=1))
-    if rows.size == 0:
+    left, top, box_width, box_height = cv2.boundingRect(overlap.view(np.uint8))
+    if box_width == 0:
         return _no_overlap_result()
-    cols = np.flatnonzero(overlap.any(axis=0))
-    overlap_px = int(np.count_nonzero(overlap[rows[0]:rows[-1] + 1, cols[0]:cols[-1] + 1]))
+    overlap_px = int(np.count_nonzero(overlap[top:top + box_height, left:left + box_width]))
 
     margin = params.boundary_margin_px
     height, width = overlap.shape
-    y0, y1 = max(rows[0] - margin, 0), min(rows[-1] + margin + 1, height)
-    x0, x1 = max(cols[0] - margin, 0), min(cols[-1] + margin + 1, width)
+    y0, y1 = max(top - margin, 0), min(top + box_height + margin, height)
+    x0, x1 = max(left - margin, 0), min(left + box_width + margin, width)
     crop = np.s_[y0:y1, x0:x1]
 
     own_a = _own_samples(view_a, view_b.mask, params.max_gain_samples)
@@ -298,9 +301,9 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
 
     overlap_crop = cv2.compare(overlap[crop].view(np.uint8), 0, cv2.CMP_GT)  # type: ignore[call-overload]
     usable = _erode(overlap_crop, margin)
-    lit_a = _lit(_window(view_a.appearance, (y0, y1, x0, x1), fit_a.shift_yx), fit_a.gain)
-    lit_b = _lit(_window(view_b.appearance, (y0, y1, x0, x1), fit_b.shift_yx), fit_b.gain)
-    pixels = image[crop]
+    lit_a = _lit_planes(_window(view_a.appearance, (y0, y1, x0, x1), fit_a.shift_yx), fit_a.gain)
+    lit_b = _lit_planes(_window(view_b.appearance, (y0, y1, x0, x1), fit_b.shift_yx), fit_b.gain)
+    pixels = tuple(cv2.split(image[crop]))
     occluder = None if occluder_mask is None else occluder_mask[crop]
     palette = _surroundings_palette(image, view_a.mask | view_b.mask, occluder_mask, params)
     masks, raw_a_px, raw_b_px = _classify(
@@ -352,37 +355,37 @@ def _classify(overlap: np.ndarray, usable: np.ndarray, distances: tuple[np.ndarr
     # Matched: the patch's median distance within tolerance (noise-proof), and the pixel's own
     # within twice it (a pixel of a third body beside the sheet does not pass for its neighbours).
     distance_a, distance_b = distances
-    matched_a = _mostly(distance_a <= tolerance_a, params.patch_px) & (distance_a <= 2 * tolerance_a)
-    matched_b = _mostly(distance_b <= tolerance_b, params.patch_px) & (distance_b <= 2 * tolerance_b)
+    matched_a = _mostly(_at_most(distance_a, tolerance_a), params.patch_px) & _at_most(distance_a, 2 * tolerance_a)
+    matched_b = _mostly(_at_most(distance_b, tolerance_b), params.patch_px) & _at_most(distance_b, 2 * tolerance_b)
     matched = (matched_a | matched_b) & (usable > 0)
     if occluder is not None:
         matched &= ~occluder
     if surroundings is not None:
-        nearer = cv2.min(distance_a, distance_b).astype(np.int16)
-        matched &= ~_mostly(surroundings.astype(np.int16) <= nearer + int(params.vote_margin), params.patch_px)
+        # Saturated at 255, the sum compares the same: no distance exceeds 255.
+        nearer = cv2.add(cv2.min(distance_a, distance_b), int(params.vote_margin))
+        matched &= ~_mostly(cv2.compare(surroundings, nearer, cv2.CMP_LE) > 0, params.patch_px)
     pool = _u8(matched)
-    # Patch sums, and the thresholds times the summed pixels' share of each patch: the
+    # Patch sums, and the thresholds times the count of summed pixels in each patch: the
     # comparisons of patch means, without a division. The templates' contrast is theirs alone,
     # summed over the usable pixels; the image's distances over the matched ones.
-    usable_share, near_contrast = _patch_sums(usable, (contrast,), params.patch_px)
-    sharp = near_contrast >= params.min_template_contrast * usable_share
-    near_share, near_a, near_b = _patch_sums(pool, distances, params.patch_px)
-    near_margin = params.vote_margin * near_share
-    near_difference = near_b - near_a
+    usable_count, near_contrast = _patch_sums(usable, (contrast,), params.patch_px)
+    sharp = near_contrast >= params.min_template_contrast * usable_count
+    near_count, near_difference = _patch_difference_sums(pool, distances, params.patch_px)
+    near_margin = params.vote_margin * near_count
     raw_a = matched & sharp & matched_a & (near_difference >= near_margin)
     raw_b = matched & sharp & matched_b & (near_difference <= -near_margin)
     # The wide patches, only where the near ones leave something: most pairs need none.
     soft = np.zeros_like(sharp)
     if (~sharp & (usable > 0)).any() or (matched & ~(raw_a | raw_b)).any():
-        wide_usable_share, wide_contrast = _patch_sums(usable, (contrast,), params.wide_patch_px)
-        soft = wide_contrast >= params.min_wide_contrast * wide_usable_share
+        wide_usable_count, wide_contrast = _patch_sums(usable, (contrast,), params.wide_patch_px)
+        soft = wide_contrast >= params.min_wide_contrast * wide_usable_count
     undecided = soft & matched & ~(raw_a | raw_b)
     if undecided.any():
-        wide_share, wide_a, wide_b = _patch_sums(pool, distances, params.wide_patch_px)
-        wide_margin = (params.vote_margin * params.patch_px / params.wide_patch_px) * wide_share
+        wide_count, wide_a, wide_b = _patch_sums(pool, distances, params.wide_patch_px)
+        wide_margin = (params.vote_margin * params.patch_px / params.wide_patch_px) * wide_count
         wide_difference = wide_b - wide_a
-        raw_a |= undecided & (wide_a <= tolerance_a * wide_share) & (wide_difference >= wide_margin)
-        raw_b |= undecided & (wide_b <= tolerance_b * wide_share) & (wide_difference <= -wide_margin)
+        raw_a |= undecided & (wide_a <= tolerance_a * wide_count) & (wide_difference >= wide_margin)
+        raw_b |= undecided & (wide_b <= tolerance_b * wide_count) & (wide_difference <= -wide_margin)
     contrasted = _u8(sharp | soft)
     candidate = cv2.bitwise_and(pool, contrasted)
     raw_a_u8, raw_b_u8 = _u8(raw_a), _u8(raw_b)
@@ -407,6 +410,12 @@ def _mostly(condition: np.ndarray, patch_px: int) -> np.ndarray:
     count = cv2.boxFilter(condition.view(np.uint8), cv2.CV_16U, (patch_px, patch_px), normalize=False,
                           borderType=cv2.BORDER_REPLICATE)
     return count > (patch_px * patch_px) // 2
+
+
+def _at_most(distance: np.ndarray, threshold: float) -> np.ndarray:
+    """distance <= threshold (bool) for a uint8 image: OpenCV's threshold, which compares integers
+    with the threshold's floor — the same test."""
+    return cv2.threshold(distance, threshold, 1, cv2.THRESH_BINARY_INV)[1].view(bool)
 
 
 def _u8(condition: np.ndarray) -> np.ndarray:
@@ -478,7 +487,7 @@ def _light_gains(image: np.ndarray, views: tuple[tuple[ObjectView, tuple[np.ndar
     expected = np.concatenate([e for _, e in samples])
     if len(seen) < params.min_gain_samples:
         return np.ones(3), np.ones(3)
-    picks = np.linspace(0, len(seen) - 1, min(params.gain_candidates, len(seen))).astype(int)
+    picks = _evenly_spaced(len(seen), params.gain_candidates)
     candidates = np.vstack([np.ones(3), seen[picks] / expected[picks]])
     candidates = np.clip(candidates, *params.gain_limits)
     residual = _l1(seen[None] - candidates[:, None] * expected[None])
@@ -488,7 +497,7 @@ def _light_gains(image: np.ndarray, views: tuple[tuple[ObjectView, tuple[np.ndar
     # of every pixel it explains — what an object too hidden to measure its own is lit by.
     explained = _l1(seen - best * expected) <= params.gain_inlier_tolerance
     scene_gain = best if np.count_nonzero(explained) < params.min_gain_samples else \
-        np.clip(np.median(seen[explained] / expected[explained], axis=0), *params.gain_limits)
+        np.clip(_median(seen[explained] / expected[explained]), *params.gain_limits)
     gains = []
     for object_seen, object_expected in samples:
         residual = _l1(object_seen - scene_gain * object_expected)
@@ -496,9 +505,38 @@ def _light_gains(image: np.ndarray, views: tuple[tuple[ObjectView, tuple[np.ndar
         if np.count_nonzero(matches) < params.min_gain_samples:
             gains.append(scene_gain)
         else:
-            ratio = np.median(object_seen[matches] / object_expected[matches], axis=0)
+            ratio = _median(object_seen[matches] / object_expected[matches])
             gains.append(np.clip(ratio, *params.gain_limits))
     return gains[0], gains[1]
+
+
+def _pairwise_l1(colours: np.ndarray) -> np.ndarray:
+    """The NxN L1 distances between N uint8 RGB colours (int16), channel by channel: several
+    times faster than over a trailing axis of 3."""
+    planes = colours.astype(np.int16).T
+    total = np.zeros((len(colours), len(colours)), np.int16)
+    for plane in planes:
+        total += np.abs(plane[:, None] - plane[None])
+    return total
+
+
+def _evenly_spaced(count: int, at_most: int) -> np.ndarray:
+    """Up to ``at_most`` indices into ``count`` items, evenly spaced from the first to the last:
+    floor(i (count - 1) / (k - 1)) for k of them, in integers (np.linspace rounds in floats)."""
+    taken = min(count, at_most)
+    if taken <= 1:
+        return np.zeros(taken, np.int64)
+    return np.arange(taken) * (count - 1) // (taken - 1)
+
+
+def _median(values: np.ndarray) -> np.ndarray:
+    """np.median(values, axis=0), N >= 1 values (N or Nx3), by one sort: a third of its cost or
+    less on the few hundred samples read here."""
+    ordered = np.sort(values, axis=0)
+    middle = len(ordered) // 2
+    if len(ordered) % 2:
+        return ordered[middle]
+    return (ordered[middle - 1] + ordered[middle]) * ordered.dtype.type(0.5)
 
 
 def _l1(difference: np.ndarray) -> np.ndarray:
@@ -560,8 +598,9 @@ def _fit_template(image: np.ndarray, view: ObjectView, own: tuple[np.ndarray, np
     seen = image[ys, xs].astype(np.float32)
     truncation = 2.0 * params.gain_inlier_tolerance
     margin = params.boundary_margin_px
-    shifts = np.array(sorted(((dy, dx) for dy in range(-margin, margin + 1) for dx in range(-margin, margin + 1)),
-                             key=lambda shift: abs(shift[0]) + abs(shift[1])))
+    offsets = np.arange(-margin, margin + 1)
+    shifts = np.stack(np.meshgrid(offsets, offsets, indexing="ij"), axis=-1).reshape(-1, 2)
+    shifts = shifts[np.argsort(np.abs(shifts).sum(axis=1), kind="stable")]
     rows = np.clip(ys[None] + shifts[:, :1], 0, height - 1)
     cols = np.clip(xs[None] + shifts[:, 1:], 0, width - 1)
     residuals = _l1(seen[None] - gain * view.appearance[rows, cols].astype(np.float32))
@@ -576,7 +615,7 @@ def _fit_template(image: np.ndarray, view: ObjectView, own: tuple[np.ndarray, np
     inliers = best_residual[best_residual <= params.gain_inlier_tolerance]
     if not alone or inliers.size < params.min_gain_samples:
         return _TemplateFit(best_shift, gain, params.match_tolerance)
-    tolerance = max(params.min_match_tolerance, params.tolerance_factor * float(np.median(inliers)))
+    tolerance = max(params.min_match_tolerance, params.tolerance_factor * float(_median(inliers)))
     return _TemplateFit(best_shift, gain, tolerance)
 
 
@@ -584,14 +623,14 @@ def _own_samples(view: ObjectView, other_mask: np.ndarray | None,
                  max_samples: int) -> tuple[np.ndarray, np.ndarray]:
     """Row and column indices of up to ``max_samples`` pixels only this object covers (all of its
     region when ``other_mask`` is None), on a grid."""
+    own_every_other = view.mask[::2, ::2]
+    if other_mask is not None:
+        own_every_other = own_every_other & ~other_mask[::2, ::2]
     stride = 2
-    while True:
-        own = view.mask[::stride, ::stride]
-        if other_mask is not None:
-            own = own & ~other_mask[::stride, ::stride]
-        if np.count_nonzero(own) <= max_samples or stride >= 64:
-            break
+    own = own_every_other
+    while np.count_nonzero(own) > max_samples and stride < 64:
         stride *= 2
+        own = own_every_other[::stride // 2, ::stride // 2]
     ys, xs = np.nonzero(own)
     return ys * stride, xs * stride
 
@@ -606,43 +645,46 @@ def _surroundings_palette(image: np.ndarray, union_mask: np.ndarray, occluder_ma
     ring's samples within ``palette_tolerance`` of it: the most common first, each the median
     of the samples near it, which it then explains."""
     first_px, last_px = params.surroundings_px
-    rows, cols = np.flatnonzero(union_mask.any(axis=1)), np.flatnonzero(union_mask.any(axis=0))
+    left, top, box_width, box_height = cv2.boundingRect(union_mask.view(np.uint8))
     height, width = union_mask.shape
-    y0, y1 = max(rows[0] - last_px, 0), min(rows[-1] + last_px + 1, height)
-    x0, x1 = max(cols[0] - last_px, 0), min(cols[-1] + last_px + 1, width)
+    y0, y1 = max(top - last_px, 0), min(top + box_height + last_px, height)
+    x0, x1 = max(left - last_px, 0), min(left + box_width + last_px, width)
     # On every other pixel: the ring is a sample, and a quarter of the pixels dilate 4x faster.
     union = np.ascontiguousarray(union_mask[y0:y1:2, x0:x1:2]).view(np.uint8)
     within_first = cv2.dilate(union, _square(first_px + 1))
     ring = cv2.dilate(union, _square(last_px + 1)) > within_first
     if occluder_mask is not None:
         ring &= ~occluder_mask[y0:y1:2, x0:x1:2]
-    ys, xs = np.nonzero(ring)
-    if ys.size < params.min_gain_samples:
+    ring_indices = np.flatnonzero(ring)
+    if ring_indices.size < params.min_gain_samples:
         return np.zeros((0, 3), np.float32)
-    picks = np.linspace(0, ys.size - 1, min(params.palette_samples, ys.size)).astype(int)
-    colours = image[y0 + 2 * ys[picks], x0 + 2 * xs[picks]].astype(np.float32)
+    picks = _evenly_spaced(ring_indices.size, params.palette_samples)
+    ys, xs = np.divmod(ring_indices[picks], ring.shape[1])
+    samples = image[y0 + 2 * ys, x0 + 2 * xs]
+    colours = samples.astype(np.float32)
     needed = params.palette_share * len(colours)
+    alike = _pairwise_l1(samples) <= params.palette_tolerance
     palette: list[np.ndarray] = []
     while len(palette) < params.palette_size and len(colours) >= max(needed, 1):
-        alike = _l1(colours[:, None] - colours[None]) <= params.palette_tolerance
         support = np.count_nonzero(alike, axis=1)
         best = int(np.argmax(support))
         if support[best] < needed:
             break
-        centre = np.median(colours[alike[best]], axis=0)
+        centre = _median(colours[alike[best]])
         palette.append(centre)
-        colours = colours[_l1(colours - centre) > params.palette_tolerance]
+        unexplained = _l1(colours - centre) > params.palette_tolerance
+        colours, alike = colours[unexplained], alike[np.ix_(unexplained, unexplained)]
     return np.array(palette, np.float32).reshape(-1, 3)
 
 
-def _palette_distance(pixels: np.ndarray, palette: np.ndarray) -> np.ndarray | None:
+def _palette_distance(pixels: Planes, palette: np.ndarray) -> np.ndarray | None:
     """Each pixel's L1 distance to the nearest palette colour (uint8, saturated), or None."""
     if len(palette) == 0:
         return None
     nearest = None
     for colour in np.clip(np.rint(palette), 0, 255):
-        # OpenCV's stubs take no scalar operand, OpenCV does
-        distance = _channel_sum(cv2.absdiff(pixels, (*map(float, colour), 0.0)))  # type: ignore[call-overload]
+        red, green, blue = (cv2.absdiff(plane, float(value)) for plane, value in zip(pixels, colour))  # type: ignore[call-overload]
+        distance = cv2.add(cv2.add(red, green), blue)
         nearest = distance if nearest is None else cv2.min(nearest, distance)
     return nearest
 
@@ -654,45 +696,54 @@ def _window(array: np.ndarray, box: tuple[int, int, int, int], shift_yx: tuple[i
     height, width = array.shape[:2]
     top, bottom = max(y0 + dy, 0), min(y1 + dy, height)
     left, right = max(x0 + dx, 0), min(x1 + dx, width)
-    window = np.ascontiguousarray(array[top:bottom, left:right])
+    window = array[top:bottom, left:right]
     pads = (top - (y0 + dy), (y1 + dy) - bottom, left - (x0 + dx), (x1 + dx) - right)
     if any(pads):
         window = cv2.copyMakeBorder(window, *pads, cv2.BORDER_REPLICATE)
     return window
 
 
-def _lit(appearance: np.ndarray, gain: np.ndarray) -> np.ndarray:
-    """The template's colours under the scene's light: each channel times its gain, saturated."""
-    if np.allclose(gain, 1.0):
-        return appearance
-    table = np.clip(np.rint(np.arange(256, dtype=np.float32)[:, None] * gain[None, :]), 0, 255)
-    return cv2.LUT(appearance, table.astype(np.uint8).reshape(256, 1, 3))
+def _lit_planes(appearance: np.ndarray, gain: np.ndarray) -> Planes:
+    """The template's colour planes under the scene's light: each channel times its gain,
+    rounded and saturated (a table per plane: OpenCV's three-channel table is slower)."""
+    planes = tuple(cv2.split(appearance))
+    if (np.abs(gain - 1.0) <= 1e-5).all():  # no change of light: the template as it is
+        return planes
+    tables = np.clip(np.rint(np.arange(256, dtype=np.float32)[None, :] * gain[:, None]), 0, 255).astype(np.uint8)
+    return tuple(cv2.LUT(plane, table) for plane, table in zip(planes, tables))
 
 
-def _distance(first: np.ndarray, second: np.ndarray) -> np.ndarray:
-    """L1 distance over RGB of two HxWx3 uint8 images, pixel by pixel, saturated at 255 (uint8)."""
-    return _channel_sum(cv2.absdiff(first, second))
+def _distance(first: Planes, second: Planes) -> np.ndarray:
+    """L1 distance over RGB of two images given as colour planes, pixel by pixel, saturated at
+    255 (uint8). Saturating each sum is saturating the total: the terms are non-negative."""
+    red, green, blue = (cv2.absdiff(one, other) for one, other in zip(first, second))
+    return cv2.add(cv2.add(red, green), blue)
 
 
-def _channel_sum(difference: np.ndarray) -> np.ndarray:
-    """An HxWx3 uint8 image's three channels summed, saturated at 255 (uint8): a 3-wide box sum
-    along each row of the interleaved channels, read at every pixel's middle channel — several
-    times faster than a per-pixel transform."""
-    interleaved = difference.reshape(difference.shape[0], -1)
-    summed = cv2.boxFilter(interleaved, cv2.CV_16U, (3, 1), normalize=False, borderType=cv2.BORDER_CONSTANT)
-    return cv2.convertScaleAbs(np.ascontiguousarray(summed[:, 1::3]))
+def _patch_count(pool: np.ndarray, patch_px: int) -> np.ndarray:
+    """How many pixels of each pixel's patch_px² patch are in the ``pool`` (0/255), float32."""
+    return cv2.boxFilter(cv2.bitwise_and(pool, 1), cv2.CV_32F, (patch_px, patch_px), normalize=False,  # type: ignore[call-overload]
+                         borderType=cv2.BORDER_CONSTANT)
 
 
 def _patch_sums(pool: np.ndarray, images: tuple[np.ndarray, ...],
                 patch_px: int) -> tuple[np.ndarray, ...]:
-    """Over each pixel's patch_px² patch: the share of it in the ``pool`` (0/255), and each
-    uint8 image's mean over the patch's pool pixels times that share (float32 each) — so that
-    mean >= t is sum >= t x share."""
-    size = (patch_px, patch_px)
-    share = cv2.boxFilter(pool, cv2.CV_32F, size, borderType=cv2.BORDER_CONSTANT) * np.float32(1.0 / 255.0)
-    sums = [cv2.boxFilter(cv2.bitwise_and(image, pool), cv2.CV_32F, size, borderType=cv2.BORDER_CONSTANT)
-            for image in images]
-    return (share, *sums)
+    """Over each pixel's patch_px² patch: how many of its pixels are in the ``pool`` (0/255), and
+    each uint8 image's sum over them (float32 each, exact: integers far below 2^24) — so that
+    their mean >= t is sum >= t x count."""
+    sums = [cv2.boxFilter(cv2.bitwise_and(image, pool), cv2.CV_32F, (patch_px, patch_px), normalize=False,
+                          borderType=cv2.BORDER_CONSTANT) for image in images]
+    return (_patch_count(pool, patch_px), *sums)
+
+
+def _patch_difference_sums(pool: np.ndarray, distances: tuple[np.ndarray, np.ndarray],
+                           patch_px: int) -> tuple[np.ndarray, np.ndarray]:
+    """Over each pixel's patch_px² patch: how many of its pixels are in the ``pool`` (0/255), and
+    the sum over them of distance B minus distance A (float32 each, exact)."""
+    distance_a, distance_b = distances
+    difference = cv2.subtract(distance_b, distance_a, mask=pool, dtype=cv2.CV_16S)
+    return _patch_count(pool, patch_px), cv2.boxFilter(difference, cv2.CV_32F, (patch_px, patch_px),
+                                                       normalize=False, borderType=cv2.BORDER_CONSTANT)
 
 
 def _check_inputs(image: np.ndarray, view_a: ObjectView, view_b: ObjectView) -> None:
