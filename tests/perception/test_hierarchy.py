@@ -221,6 +221,19 @@ def test_a_coherent_patch_matching_both_templates_leaves_one_way_inconclusive():
     assert not result.conclusive
 
 
+def test_templates_exactly_min_wide_contrast_apart_decide_over_the_whole_overlap():
+    """Flat papers 10 grey levels apart: every usable pixel's wide patch reaches the contrast it
+    needs — exactly, not as float rounding has it — and votes."""
+    grey_a = flat_view(RED_SHEET.mask, np.array([150, 150, 150], np.uint8))
+    bluish_b = flat_view(GREEN_SHEET.mask, np.array([150, 150, 160], np.uint8))
+    params = HierarchyParams()
+    assert params.min_wide_contrast == 10.0
+    result = estimate_hierarchy(compose(bluish_b, grey_a), grey_a, bluish_b, params)
+    assert result.relation is Relation.ONE_WAY_UP and result.conclusive
+    assert result.ignored_px["alike"] == 0
+    assert result.votes_a_px == result.usable_px
+
+
 def printed_view(mask: np.ndarray, paper_rgb: tuple[int, int, int], rng: np.random.Generator,
                  marks: int = 30) -> ObjectView:
     """A light paper with dark marks a letter wide, as print looks from the head camera."""
