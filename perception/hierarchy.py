@@ -38,7 +38,9 @@ evidence:
    coherent as votes, and the other side's votes before the opening (a thin strip of it).
 
 All colour distances are L1 over RGB in grey levels, as in the paper, saturated at 255: every
-threshold lies below that, so the saturation never changes a decision.
+threshold lies below that, so the saturation never changes a decision. Step 2 is
+perception.template_fit, step 4's colours around the pair perception.surroundings, and the
+distances perception.colour; this module holds the contract and the votes.
 """
 
 from __future__ import annotations
@@ -49,10 +51,11 @@ from dataclasses import dataclass, field
 import cv2
 import numpy as np
 
+from perception import colour, surroundings, template_fit
+
 # An HxWx3 uint8 image as its three HxW uint8 colour planes (R, G, B): OpenCV's per-plane
 # arithmetic is several times faster than its interleaved one here.
 Planes = tuple[np.ndarray, ...]
-
 
 class Relation(enum.Enum):
     """Hierarchical state of two image regions (paper, Fig. 3 and Eq. 7)."""
@@ -293,23 +296,23 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
     x0, x1 = max(left - margin, 0), min(left + box_width + margin, width)
     crop = np.s_[y0:y1, x0:x1]
 
-    own_a = _own_samples(view_a, view_b.mask, params.max_gain_samples)
-    own_b = _own_samples(view_b, view_a.mask, params.max_gain_samples)
-    gain_a, gain_b = _light_gains(image, ((view_a, own_a), (view_b, own_b)), params)
-    fit_a = _fit_template(image, view_a, own_a, gain_a, params)
-    fit_b = _fit_template(image, view_b, own_b, gain_b, params)
+    own_a = template_fit.own_samples(view_a, view_b.mask, params.max_gain_samples)
+    own_b = template_fit.own_samples(view_b, view_a.mask, params.max_gain_samples)
+    gain_a, gain_b = template_fit.light_gains(image, ((view_a, own_a), (view_b, own_b)), params)
+    fit_a = template_fit.fit_template(image, view_a, own_a, gain_a, params)
+    fit_b = template_fit.fit_template(image, view_b, own_b, gain_b, params)
 
     overlap_crop = cv2.compare(overlap[crop].view(np.uint8), 0, cv2.CMP_GT)  # type: ignore[call-overload]
     usable = _erode(overlap_crop, margin)
-    lit_a = _lit_planes(_window(view_a.appearance, (y0, y1, x0, x1), fit_a.shift_yx), fit_a.gain)
-    lit_b = _lit_planes(_window(view_b.appearance, (y0, y1, x0, x1), fit_b.shift_yx), fit_b.gain)
+    lit_a = colour.lit_planes(colour.window(view_a.appearance, (y0, y1, x0, x1), fit_a.shift_yx), fit_a.gain)
+    lit_b = colour.lit_planes(colour.window(view_b.appearance, (y0, y1, x0, x1), fit_b.shift_yx), fit_b.gain)
     pixels = tuple(cv2.split(image[crop]))
     occluder = None if occluder_mask is None else occluder_mask[crop]
-    palette = _surroundings_palette(image, view_a.mask | view_b.mask, occluder_mask, params)
+    palette = surroundings.palette(image, view_a.mask | view_b.mask, occluder_mask, params)
     masks, raw_a_px, raw_b_px = _classify(
-        overlap_crop, usable, (_distance(pixels, lit_a), _distance(pixels, lit_b)),
-        _distance(lit_a, lit_b), (fit_a.tolerance, fit_b.tolerance), params, occluder,
-        _palette_distance(pixels, palette))
+        overlap_crop, usable, (colour.distance(pixels, lit_a), colour.distance(pixels, lit_b)),
+        colour.distance(lit_a, lit_b), (fit_a.tolerance, fit_b.tolerance), params, occluder,
+        surroundings.palette_distance(pixels, palette))
 
     labels = np.zeros(usable.shape, np.uint8)
     for label, mask in masks.items():
@@ -458,92 +461,6 @@ def _no_overlap_result() -> HierarchyResult:
                            conclusive=True, gain_a=(1.0, 1.0, 1.0), gain_b=(1.0, 1.0, 1.0))
 
 
-def _gain_sample_colours(image: np.ndarray, view: ObjectView,
-                         own: tuple[np.ndarray, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
-    """Image and template colours (float32, Nx3) at the object's own samples (rows, columns),
-    skipping template colours too dark for a stable ratio."""
-    ys, xs = own
-    seen = image[ys, xs].astype(np.float32)
-    expected = view.appearance[ys, xs].astype(np.float32)
-    bright = (expected >= 16.0).all(axis=1)
-    return seen[bright], expected[bright]
-
-
-def _light_gains(image: np.ndarray, views: tuple[tuple[ObjectView, tuple[np.ndarray, np.ndarray]], ...],
-                 params: HierarchyParams) -> tuple[np.ndarray, np.ndarray]:
-    """Per-channel light gain (image / template) of each object's template; ``views``: each
-    object's view and its own samples (_own_samples).
-
-    Read where only that object's region is, where the camera sees the object itself or a third
-    object. A third object can cover most of such a region, so a median would follow it; instead
-    one scene light is chosen first, the candidate gain (from single pixels of both objects, and
-    no change at all) under which most of both objects' pixels match their templates, refined to
-    the median ratio of the pixels it explains. Each object's gain is then the median ratio
-    over its own pixels that match under the scene light, which allows for its own shading. An
-    object with too few matching pixels keeps the scene light.
-    """
-    samples = [_gain_sample_colours(image, view, own) for view, own in views]
-    seen = np.concatenate([s for s, _ in samples])
-    expected = np.concatenate([e for _, e in samples])
-    if len(seen) < params.min_gain_samples:
-        return np.ones(3), np.ones(3)
-    picks = _evenly_spaced(len(seen), params.gain_candidates)
-    candidates = np.vstack([np.ones(3), seen[picks] / expected[picks]])
-    candidates = np.clip(candidates, *params.gain_limits)
-    residual = _l1(seen[None] - candidates[:, None] * expected[None])
-    inliers = np.count_nonzero(residual <= params.gain_inlier_tolerance, axis=1)
-    best = candidates[int(np.argmax(inliers))]
-    # The candidate is one noisy pixel's ratio (a few percent off); the light is the median ratio
-    # of every pixel it explains — what an object too hidden to measure its own is lit by.
-    explained = _l1(seen - best * expected) <= params.gain_inlier_tolerance
-    scene_gain = best if np.count_nonzero(explained) < params.min_gain_samples else \
-        np.clip(_median(seen[explained] / expected[explained]), *params.gain_limits)
-    gains = []
-    for object_seen, object_expected in samples:
-        residual = _l1(object_seen - scene_gain * object_expected)
-        matches = residual <= params.gain_inlier_tolerance
-        if np.count_nonzero(matches) < params.min_gain_samples:
-            gains.append(scene_gain)
-        else:
-            ratio = _median(object_seen[matches] / object_expected[matches])
-            gains.append(np.clip(ratio, *params.gain_limits))
-    return gains[0], gains[1]
-
-
-def _pairwise_l1(colours: np.ndarray) -> np.ndarray:
-    """The NxN L1 distances between N uint8 RGB colours (int16), channel by channel: several
-    times faster than over a trailing axis of 3."""
-    planes = colours.astype(np.int16).T
-    total = np.zeros((len(colours), len(colours)), np.int16)
-    for plane in planes:
-        total += np.abs(plane[:, None] - plane[None])
-    return total
-
-
-def _evenly_spaced(count: int, at_most: int) -> np.ndarray:
-    """Up to ``at_most`` indices into ``count`` items, evenly spaced from the first to the last:
-    floor(i (count - 1) / (k - 1)) for k of them, in integers (np.linspace rounds in floats)."""
-    taken = min(count, at_most)
-    if taken <= 1:
-        return np.zeros(taken, np.int64)
-    return np.arange(taken) * (count - 1) // (taken - 1)
-
-
-def _median(values: np.ndarray) -> np.ndarray:
-    """np.median(values, axis=0), N >= 1 values (N or Nx3), by one sort: a third of its cost or
-    less on the few hundred samples read here."""
-    ordered = np.sort(values, axis=0)
-    middle = len(ordered) // 2
-    if len(ordered) % 2:
-        return ordered[middle]
-    return (ordered[middle - 1] + ordered[middle]) * ordered.dtype.type(0.5)
-
-
-def _l1(difference: np.ndarray) -> np.ndarray:
-    """L1 norm over the last axis, of length 3 (unrolled: numpy reduces short axes slowly)."""
-    return np.abs(difference[..., 0]) + np.abs(difference[..., 1]) + np.abs(difference[..., 2])
-
-
 def _square(side_px: int) -> np.ndarray:
     return np.ones((side_px, side_px), np.uint8)
 
@@ -564,160 +481,6 @@ def _open(mask_u8: np.ndarray, side_px: int) -> np.ndarray:
     if side_px <= 1:
         return mask_u8
     return cv2.morphologyEx(mask_u8, cv2.MORPH_OPEN, _square(side_px))
-
-
-@dataclass(frozen=True)
-class _TemplateFit:
-    """How one template is brought onto the frame: shifted by ``shift_yx`` [px] (the template's
-    pixel (y + dy, x + dx) is compared with the frame's (y, x)), lit by ``gain`` (per channel),
-    and matched up to ``tolerance`` (the patch-mean L1 distance its own pixels stay within)."""
-
-    shift_yx: tuple[int, int]
-    gain: np.ndarray
-    tolerance: float
-
-
-def _fit_template(image: np.ndarray, view: ObjectView, own: tuple[np.ndarray, np.ndarray], gain: np.ndarray,
-                  params: HierarchyParams) -> _TemplateFit:
-    """Shift, gain and tolerance of ``view``'s template from the pixels only it covers (``own``:
-    their rows and columns, _own_samples).
-
-    The shift is the one of the (2m+1)² shifts, m = boundary_margin_px, whose truncated L1
-    residual over those pixels is least (no shift unless one is better by ``shift_gain`` grey
-    levels a pixel: flat regions do not say). The tolerance is ``tolerance_factor`` times the
-    median residual there, at least ``min_match_tolerance``. With fewer than ``min_gain_samples``
-    such pixels (an object inside the other's region), the shift is fitted over its whole region
-    (the other object shows over part of it, which no shift explains) and the tolerance is
-    ``match_tolerance``.
-    """
-    ys, xs = own
-    alone = ys.size >= params.min_gain_samples
-    if not alone:  # inside the other's region: its whole region, where it shows in part
-        ys, xs = _own_samples(view, None, params.max_gain_samples)
-    height, width = view.mask.shape
-    seen = image[ys, xs].astype(np.float32)
-    truncation = 2.0 * params.gain_inlier_tolerance
-    margin = params.boundary_margin_px
-    offsets = np.arange(-margin, margin + 1)
-    shifts = np.stack(np.meshgrid(offsets, offsets, indexing="ij"), axis=-1).reshape(-1, 2)
-    shifts = shifts[np.argsort(np.abs(shifts).sum(axis=1), kind="stable")]
-    rows = np.clip(ys[None] + shifts[:, :1], 0, height - 1)
-    cols = np.clip(xs[None] + shifts[:, 1:], 0, width - 1)
-    residuals = _l1(seen[None] - gain * view.appearance[rows, cols].astype(np.float32))
-    costs = np.minimum(residuals, truncation).mean(axis=1)
-    # Shifts nearest zero come first; a farther one must be better by shift_gain to be taken.
-    best = 0
-    for index in range(1, len(shifts)):
-        if costs[index] < costs[best] - params.shift_gain:
-            best = index
-    best_shift = (int(shifts[best, 0]), int(shifts[best, 1]))
-    best_residual = residuals[best]
-    inliers = best_residual[best_residual <= params.gain_inlier_tolerance]
-    if not alone or inliers.size < params.min_gain_samples:
-        return _TemplateFit(best_shift, gain, params.match_tolerance)
-    tolerance = max(params.min_match_tolerance, params.tolerance_factor * float(_median(inliers)))
-    return _TemplateFit(best_shift, gain, tolerance)
-
-
-def _own_samples(view: ObjectView, other_mask: np.ndarray | None,
-                 max_samples: int) -> tuple[np.ndarray, np.ndarray]:
-    """Row and column indices of up to ``max_samples`` pixels only this object covers (all of its
-    region when ``other_mask`` is None), on a grid."""
-    own_every_other = view.mask[::2, ::2]
-    if other_mask is not None:
-        own_every_other = own_every_other & ~other_mask[::2, ::2]
-    stride = 2
-    own = own_every_other
-    while np.count_nonzero(own) > max_samples and stride < 64:
-        stride *= 2
-        own = own_every_other[::stride // 2, ::stride // 2]
-    ys, xs = np.nonzero(own)
-    return ys * stride, xs * stride
-
-
-def _surroundings_palette(image: np.ndarray, union_mask: np.ndarray, occluder_mask: np.ndarray | None,
-                          params: HierarchyParams) -> np.ndarray:
-    """Up to ``palette_size`` colours (float32, Kx3) that show in a ring outside both regions,
-    ``surroundings_px`` (first, last) beyond them: the table, and whatever third body reaches
-    across the pair and beyond it — but the occluder's pixels, which match neither anyway (a
-    white hand beside them must not make a white egg's pixels a third body's). Each colour
-    stands for at least ``palette_share`` of the
-    ring's samples within ``palette_tolerance`` of it: the most common first, each the median
-    of the samples near it, which it then explains."""
-    first_px, last_px = params.surroundings_px
-    left, top, box_width, box_height = cv2.boundingRect(union_mask.view(np.uint8))
-    height, width = union_mask.shape
-    y0, y1 = max(top - last_px, 0), min(top + box_height + last_px, height)
-    x0, x1 = max(left - last_px, 0), min(left + box_width + last_px, width)
-    # On every other pixel: the ring is a sample, and a quarter of the pixels dilate 4x faster.
-    union = np.ascontiguousarray(union_mask[y0:y1:2, x0:x1:2]).view(np.uint8)
-    within_first = cv2.dilate(union, _square(first_px + 1))
-    ring = cv2.dilate(union, _square(last_px + 1)) > within_first
-    if occluder_mask is not None:
-        ring &= ~occluder_mask[y0:y1:2, x0:x1:2]
-    ring_indices = np.flatnonzero(ring)
-    if ring_indices.size < params.min_gain_samples:
-        return np.zeros((0, 3), np.float32)
-    picks = _evenly_spaced(ring_indices.size, params.palette_samples)
-    ys, xs = np.divmod(ring_indices[picks], ring.shape[1])
-    samples = image[y0 + 2 * ys, x0 + 2 * xs]
-    colours = samples.astype(np.float32)
-    needed = params.palette_share * len(colours)
-    alike = _pairwise_l1(samples) <= params.palette_tolerance
-    palette: list[np.ndarray] = []
-    while len(palette) < params.palette_size and len(colours) >= max(needed, 1):
-        support = np.count_nonzero(alike, axis=1)
-        best = int(np.argmax(support))
-        if support[best] < needed:
-            break
-        centre = _median(colours[alike[best]])
-        palette.append(centre)
-        unexplained = _l1(colours - centre) > params.palette_tolerance
-        colours, alike = colours[unexplained], alike[np.ix_(unexplained, unexplained)]
-    return np.array(palette, np.float32).reshape(-1, 3)
-
-
-def _palette_distance(pixels: Planes, palette: np.ndarray) -> np.ndarray | None:
-    """Each pixel's L1 distance to the nearest palette colour (uint8, saturated), or None."""
-    if len(palette) == 0:
-        return None
-    nearest = None
-    for colour in np.clip(np.rint(palette), 0, 255):
-        red, green, blue = (cv2.absdiff(plane, float(value)) for plane, value in zip(pixels, colour))  # type: ignore[call-overload]
-        distance = cv2.add(cv2.add(red, green), blue)
-        nearest = distance if nearest is None else cv2.min(nearest, distance)
-    return nearest
-
-
-def _window(array: np.ndarray, box: tuple[int, int, int, int], shift_yx: tuple[int, int]) -> np.ndarray:
-    """array[y0 + dy : y1 + dy, x0 + dx : x1 + dx], edge pixels repeated where that leaves the array."""
-    y0, y1, x0, x1 = box
-    dy, dx = shift_yx
-    height, width = array.shape[:2]
-    top, bottom = max(y0 + dy, 0), min(y1 + dy, height)
-    left, right = max(x0 + dx, 0), min(x1 + dx, width)
-    window = array[top:bottom, left:right]
-    pads = (top - (y0 + dy), (y1 + dy) - bottom, left - (x0 + dx), (x1 + dx) - right)
-    if any(pads):
-        window = cv2.copyMakeBorder(window, *pads, cv2.BORDER_REPLICATE)
-    return window
-
-
-def _lit_planes(appearance: np.ndarray, gain: np.ndarray) -> Planes:
-    """The template's colour planes under the scene's light: each channel times its gain,
-    rounded and saturated (a table per plane: OpenCV's three-channel table is slower)."""
-    planes = tuple(cv2.split(appearance))
-    if (np.abs(gain - 1.0) <= 1e-5).all():  # no change of light: the template as it is
-        return planes
-    tables = np.clip(np.rint(np.arange(256, dtype=np.float32)[None, :] * gain[:, None]), 0, 255).astype(np.uint8)
-    return tuple(cv2.LUT(plane, table) for plane, table in zip(planes, tables))
-
-
-def _distance(first: Planes, second: Planes) -> np.ndarray:
-    """L1 distance over RGB of two images given as colour planes, pixel by pixel, saturated at
-    255 (uint8). Saturating each sum is saturating the total: the terms are non-negative."""
-    red, green, blue = (cv2.absdiff(one, other) for one, other in zip(first, second))
-    return cv2.add(cv2.add(red, green), blue)
 
 
 def _patch_count(pool: np.ndarray, patch_px: int) -> np.ndarray:

@@ -1,0 +1,138 @@
+"""Bringing a template onto the frame, from the pixels only its object covers: the scene's light
+and each object's (a gain per channel, image / template), the shift of up to the margin that best
+lines up its texture, and its tolerance (how far its own pixels stay from it). The hierarchy
+estimator's step 2 (perception.hierarchy); distances are L1 over RGB in grey levels.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from perception import colour
+
+if TYPE_CHECKING:  # the estimator's types; it imports this module
+    from perception.hierarchy import HierarchyParams, ObjectView
+
+
+@dataclass(frozen=True)
+class TemplateFit:
+    """How one template is brought onto the frame: shifted by ``shift_yx`` [px] (the template's
+    pixel (y + dy, x + dx) is compared with the frame's (y, x)), lit by ``gain`` (per channel),
+    and matched up to ``tolerance`` (the patch-mean L1 distance its own pixels stay within)."""
+
+    shift_yx: tuple[int, int]
+    gain: np.ndarray
+    tolerance: float
+
+
+def own_samples(view: ObjectView, other_mask: np.ndarray | None,
+                max_samples: int) -> tuple[np.ndarray, np.ndarray]:
+    """Row and column indices of up to ``max_samples`` pixels only this object covers (all of its
+    region when ``other_mask`` is None), on a grid."""
+    own_every_other = view.mask[::2, ::2]
+    if other_mask is not None:
+        own_every_other = own_every_other & ~other_mask[::2, ::2]
+    stride = 2
+    own = own_every_other
+    while np.count_nonzero(own) > max_samples and stride < 64:
+        stride *= 2
+        own = own_every_other[::stride // 2, ::stride // 2]
+    ys, xs = np.nonzero(own)
+    return ys * stride, xs * stride
+
+
+def _gain_sample_colours(image: np.ndarray, view: ObjectView,
+                        own: tuple[np.ndarray, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """Image and template colours (float32, Nx3) at the object's own samples (rows, columns),
+    skipping template colours too dark for a stable ratio."""
+    ys, xs = own
+    seen = image[ys, xs].astype(np.float32)
+    expected = view.appearance[ys, xs].astype(np.float32)
+    bright = (expected >= 16.0).all(axis=1)
+    return seen[bright], expected[bright]
+
+
+def light_gains(image: np.ndarray, views: tuple[tuple[ObjectView, tuple[np.ndarray, np.ndarray]], ...],
+                params: HierarchyParams) -> tuple[np.ndarray, np.ndarray]:
+    """Per-channel light gain (image / template) of each object's template; ``views``: each
+    object's view and its own samples (own_samples).
+
+    Read where only that object's region is, where the camera sees the object itself or a third
+    object. A third object can cover most of such a region, so a median would follow it; instead
+    one scene light is chosen first, the candidate gain (from single pixels of both objects, and
+    no change at all) under which most of both objects' pixels match their templates, refined to
+    the median ratio of the pixels it explains. Each object's gain is then the median ratio
+    over its own pixels that match under the scene light, which allows for its own shading. An
+    object with too few matching pixels keeps the scene light.
+    """
+    samples = [_gain_sample_colours(image, view, own) for view, own in views]
+    seen = np.concatenate([s for s, _ in samples])
+    expected = np.concatenate([e for _, e in samples])
+    if len(seen) < params.min_gain_samples:
+        return np.ones(3), np.ones(3)
+    picks = colour.evenly_spaced(len(seen), params.gain_candidates)
+    candidates = np.vstack([np.ones(3), seen[picks] / expected[picks]])
+    candidates = np.clip(candidates, *params.gain_limits)
+    residual = colour.l1(seen[None] - candidates[:, None] * expected[None])
+    inliers = np.count_nonzero(residual <= params.gain_inlier_tolerance, axis=1)
+    best = candidates[int(np.argmax(inliers))]
+    # The candidate is one noisy pixel's ratio (a few percent off); the light is the median ratio
+    # of every pixel it explains — what an object too hidden to measure its own is lit by.
+    explained = colour.l1(seen - best * expected) <= params.gain_inlier_tolerance
+    scene_gain = best if np.count_nonzero(explained) < params.min_gain_samples else \
+        np.clip(colour.median(seen[explained] / expected[explained]), *params.gain_limits)
+    gains = []
+    for object_seen, object_expected in samples:
+        residual = colour.l1(object_seen - scene_gain * object_expected)
+        matches = residual <= params.gain_inlier_tolerance
+        if np.count_nonzero(matches) < params.min_gain_samples:
+            gains.append(scene_gain)
+        else:
+            ratio = colour.median(object_seen[matches] / object_expected[matches])
+            gains.append(np.clip(ratio, *params.gain_limits))
+    return gains[0], gains[1]
+
+
+def fit_template(image: np.ndarray, view: ObjectView, own: tuple[np.ndarray, np.ndarray], gain: np.ndarray,
+                 params: HierarchyParams) -> TemplateFit:
+    """Shift, gain and tolerance of ``view``'s template from the pixels only it covers (``own``:
+    their rows and columns, own_samples).
+
+    The shift is the one of the (2m+1)² shifts, m = boundary_margin_px, whose truncated L1
+    residual over those pixels is least (no shift unless one is better by ``shift_gain`` grey
+    levels a pixel: flat regions do not say). The tolerance is ``tolerance_factor`` times the
+    median residual there, at least ``min_match_tolerance``. With fewer than ``min_gain_samples``
+    such pixels (an object inside the other's region), the shift is fitted over its whole region
+    (the other object shows over part of it, which no shift explains) and the tolerance is
+    ``match_tolerance``.
+    """
+    ys, xs = own
+    alone = ys.size >= params.min_gain_samples
+    if not alone:  # inside the other's region: its whole region, where it shows in part
+        ys, xs = own_samples(view, None, params.max_gain_samples)
+    height, width = view.mask.shape
+    seen = image[ys, xs].astype(np.float32)
+    truncation = 2.0 * params.gain_inlier_tolerance
+    margin = params.boundary_margin_px
+    offsets = np.arange(-margin, margin + 1)
+    shifts = np.stack(np.meshgrid(offsets, offsets, indexing="ij"), axis=-1).reshape(-1, 2)
+    shifts = shifts[np.argsort(np.abs(shifts).sum(axis=1), kind="stable")]
+    rows = np.clip(ys[None] + shifts[:, :1], 0, height - 1)
+    cols = np.clip(xs[None] + shifts[:, 1:], 0, width - 1)
+    residuals = colour.l1(seen[None] - gain * view.appearance[rows, cols].astype(np.float32))
+    costs = np.minimum(residuals, truncation).mean(axis=1)
+    # Shifts nearest zero come first; a farther one must be better by shift_gain to be taken.
+    best = 0
+    for index in range(1, len(shifts)):
+        if costs[index] < costs[best] - params.shift_gain:
+            best = index
+    best_shift = (int(shifts[best, 0]), int(shifts[best, 1]))
+    best_residual = residuals[best]
+    inliers = best_residual[best_residual <= params.gain_inlier_tolerance]
+    if not alone or inliers.size < params.min_gain_samples:
+        return TemplateFit(best_shift, gain, params.match_tolerance)
+    tolerance = max(params.min_match_tolerance, params.tolerance_factor * float(colour.median(inliers)))
+    return TemplateFit(best_shift, gain, tolerance)

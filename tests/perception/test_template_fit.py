@@ -1,0 +1,46 @@
+"""Bringing templates onto the frame: each object's own pixels, the light they are seen under,
+and the shift and tolerance its template is matched at."""
+
+import numpy as np
+
+from perception import template_fit
+from perception.hierarchy import HierarchyParams
+from tests.perception.synthetic import ARM_RGB, GREEN_RGB, RED_RGB, compose, flat_view, rectangle, with_noise
+
+RED_SHEET = flat_view(rectangle(20, 80, 20, 100), RED_RGB)
+GREEN_SHEET = flat_view(rectangle(50, 110, 60, 140), GREEN_RGB)
+
+
+def test_own_samples_are_pixels_only_that_object_covers_and_at_most_the_limit():
+    ys, xs = template_fit.own_samples(RED_SHEET, GREEN_SHEET.mask, 100)
+    assert 0 < len(ys) <= 100
+    assert RED_SHEET.mask[ys, xs].all() and not GREEN_SHEET.mask[ys, xs].any()
+    all_ys, _ = template_fit.own_samples(RED_SHEET, None, 10_000)
+    assert len(all_ys) == np.count_nonzero(RED_SHEET.mask[::2, ::2])
+
+
+def test_light_gain_is_found_under_a_third_object_hiding_most_of_a_sheet():
+    gain_rgb = np.array([1.2, 0.9, 1.05])
+    image = compose(GREEN_SHEET, RED_SHEET).astype(np.float32) * gain_rgb
+    image[rectangle(20, 70, 20, 100)] = ARM_RGB  # most of the red sheet's own pixels
+    image = with_noise(np.clip(image, 0, 255).astype(np.uint8), np.random.default_rng(2), 4.0)
+    params = HierarchyParams()
+    own = [template_fit.own_samples(view, other.mask, params.max_gain_samples)
+           for view, other in ((RED_SHEET, GREEN_SHEET), (GREEN_SHEET, RED_SHEET))]
+    gain_red, gain_green = template_fit.light_gains(image, ((RED_SHEET, own[0]), (GREEN_SHEET, own[1])), params)
+    # The grey arm, the colour cast undone, would pass for neither sheet: the gains are the light's.
+    assert np.allclose(gain_green, gain_rgb, atol=0.04)
+    assert np.allclose(gain_red, gain_rgb, atol=0.06)
+
+
+def test_a_template_off_by_a_pixel_is_shifted_back_and_its_tolerance_measured():
+    striped = np.zeros((120, 160, 3), np.uint8)
+    striped[RED_SHEET.mask] = RED_RGB
+    striped[:, ::4][RED_SHEET.mask[:, ::4]] = (90, 20, 20)  # vertical print, one column in four
+    template = type(RED_SHEET)(mask=RED_SHEET.mask, appearance=striped)
+    image = with_noise(np.roll(striped, 1, axis=1), np.random.default_rng(4), 8.0)  # the scene 1 px right
+    params = HierarchyParams()
+    own = template_fit.own_samples(template, None, params.max_gain_samples)
+    fit = template_fit.fit_template(image, template, own, np.ones(3), params)
+    assert fit.shift_yx == (0, -1)
+    assert params.min_match_tolerance <= fit.tolerance < params.match_tolerance
