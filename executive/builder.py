@@ -69,7 +69,7 @@ def build_item(item: Item, context: RunContext) -> py_trees.behaviour.Behaviour:
         a, b = (item.bindings[role] for role in item.template.check.pair)
         expect = item.template.check.expect
         assert expect is not None, "the loader lets only hierarchy checks stand alone"
-        return Condition(f"{item.id}: {a} {expect.value} {b} already?", item, context)
+        return Condition(f"{item.id}: {a} {expect.value} {b} now?", item, context)
     children = build_items(item.items, context)
     if isinstance(item, GroupSpec):
         sequence = py_trees.composites.Sequence(name=f"{item.id}: steps", memory=True, children=children)

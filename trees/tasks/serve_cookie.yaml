@@ -37,3 +37,9 @@ steps:
     skill: withdraw
     delta: {plane_z_m: 0.006, components: [x]}
     params: {theta0: 0.12, eta: 0.0, delta0_m: 0.05, max_attempts: 2}
+  - check:                    # the turner gone: is the cookie on the plate, its centre surely within 6 cm of the plate's?
+      id: on_plate            # (the 9 cm plate; Op.3's check above measures only across the tip, as its Θ moves)
+      op: place
+      bind: {A: turner.blade, B: cookie, C: plate}
+      delta: {plane_z_m: 0.006, components: [x, y]}
+      params: {delta0_m: 0.06}

@@ -39,3 +39,9 @@ steps:
     skill: withdraw
     delta: {plane_z_m: 0.006, components: [x]}
     params: {theta0: 0.12, eta: 0.0, delta0_m: 0.05, max_attempts: 2}
+  - check:                    # the spatula gone: is the egg on the dish, its centre surely within 8 cm of the dish's?
+      id: on_dish             # (Op.3's check above measures only across the tip, as its Θ moves)
+      op: place
+      bind: {A: spatula.blade, B: egg, C: dish}
+      delta: {plane_z_m: 0.006, components: [x, y]}
+      params: {delta0_m: 0.08}
