@@ -127,9 +127,10 @@ def summarise(records: list[dict], task_name: str, recovery: bool) -> dict:
 
 def _delta_errors(checks: list[dict]) -> dict:
     """|δ − δ from rendered regions| over the checks that measured δ [mm]: its median and 95th
-    percentile, and the share of those checks whose bound covered it (None without any)."""
+    percentile, and the share of those checks whose bound covered it (None without any). A check
+    that could not tell measured none (its δ is logged as zeros)."""
     measured = [c for c in checks if c.get("goal") != "accompany" and c.get("true_delta_m") is not None
-                and len(c["delta_m"]) == len(c["true_delta_m"])]
+                and not c.get("cannot_tell") and len(c["delta_m"]) == len(c["true_delta_m"])]
     errors = np.array([float(np.linalg.norm(np.subtract(c["delta_m"], c["true_delta_m"]))) for c in measured])
     if not len(errors):
         return {"median_delta_error_mm": None, "p95_delta_error_mm": None, "delta_within_bound": None}

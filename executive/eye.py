@@ -39,6 +39,10 @@ TRACKING_HIERARCHY = replace(CHECK_HIERARCHY, palette_size=0)
 LOST_LIKELIHOOD = 0.05
 SEEN_SHARE = 0.5
 HIDDEN_SHARE = 0.5
+# A region cut anew each frame (the egg) is lost when less than this share of it shows the colour
+# it is expected to show where it lies: in sight it shows 0.8-0.96 of them (serve_egg), its last
+# region left where the egg was pushed away from 0.3 or none.
+LOST_MATCH_SHARE = 0.5
 # How far a region's centre may be off, in pixels, before any tracking doubt: a rendered mask
 # centre is good to a fraction of a pixel (its whole boundary averages), a graph cut's to about one.
 RENDERED_CENTRE_PX = 0.25
@@ -84,7 +88,8 @@ class Eye:
         self.params = CHECK_HIERARCHY
         self.frames_taken = 0
         self.pinhole = world.camera
-        self._hidden: dict[str, np.ndarray] = {}
+        self._hidden: dict[str, np.ndarray] = {}  # what any pair partner covers of each region
+        self._hidden_by: dict[tuple[str, str], np.ndarray] = {}  # (region, partner): what the partner covers
         self._robot: np.ndarray | None = None  # where the robot's links are in the last tracked frame
 
     def view(self, region: str) -> ObjectView:
@@ -105,19 +110,23 @@ class Eye:
         if self.tracking is not None:
             self._robot = self.world.robot_mask()
             self.tracking.step(frame, self._hidden, self._robot)
-            self._hidden = self._occlusions(frame)
+            self._hidden_by = self._occlusions(frame)
+            self._hidden = {}
+            for (region, _), mask in self._hidden_by.items():
+                self._hidden[region] = self._hidden[region] | mask if region in self._hidden else mask
         return frame
 
-    def _occlusions(self, image: np.ndarray) -> dict[str, np.ndarray]:
-        """What each region's pair partners cover of it, from this frame's hierarchy."""
-        hidden: dict[str, np.ndarray] = {}
+    def _occlusions(self, image: np.ndarray) -> dict[tuple[str, str], np.ndarray]:
+        """What each pair partner covers of each region, {(region, partner): HxW bool}, from this
+        frame's hierarchy."""
+        hidden: dict[tuple[str, str], np.ndarray] = {}
         for region_a, region_b in self.pairs:
             view_a, view_b = self.view(region_a), self.view(region_b)
             if not view_a.mask.any() or not view_b.mask.any():
                 continue
             result = estimate_hierarchy(image, view_a, view_b, TRACKING_HIERARCHY)
-            for region, mask in zip((region_a, region_b), result.hidden_masks(image.shape[:2])):
-                hidden[region] = hidden[region] | mask if region in hidden else mask
+            hidden_a, hidden_b = result.hidden_masks(image.shape[:2])
+            hidden[region_a, region_b], hidden[region_b, region_a] = hidden_a, hidden_b
         return hidden
 
     def check_pair(self, region_a: str, region_b: str, delta: DeltaSpec, label: str) -> Observation:
@@ -125,7 +134,7 @@ class Eye:
         saved picture — or why the camera cannot tell."""
         frame = self.perceive()
         view_a, view_b = self.view(region_a), self.view(region_b)
-        unseen = self._unseen(region_a, view_a) or self._unseen(region_b, view_b)
+        unseen = self._unseen(region_a, view_a, region_b) or self._unseen(region_b, view_b, region_a)
         if unseen:
             return Observation(None, None, np.zeros(len(delta.components)), None,
                                self._save(frame, None, None, None, f"{label}: cannot tell, {unseen}"),
@@ -146,18 +155,28 @@ class Eye:
         return Observation(result.relation, result, delta_m, delta_norm,
                            self._save(frame, view_a, view_b, result, title), delta_bound_m=bound)
 
-    def _unseen(self, region: str, view: ObjectView) -> str | None:
-        """Why the region cannot be judged in this frame, or None."""
+    def _unseen(self, region: str, view: ObjectView, partner: str) -> str | None:
+        """Why the region cannot be judged in this frame against ``partner``, or None: out of
+        view, or a tracked region lost — a planar one whose best pose explains almost nothing of
+        the frame, a cut one whose expected colours barely show where it lies (the egg pushed
+        out of the pan, its last region standing in) — unless the partner covers most of it (the
+        pot under its lid explains little, and is where it was; the egg under the blade shows
+        none of itself). Only the partner: where the egg was, the pan under it shows."""
         if not view.mask.any():
             return f"{region} is not in view"
+        if self.tracking is None:
+            return None
         estimate = self._track_estimate(region)
-        if estimate is None or estimate.seen_share < SEEN_SHARE or estimate.likelihood >= LOST_LIKELIHOOD:
+        match_share = self.tracking.match_share(region)
+        if estimate is not None and estimate.seen_share >= SEEN_SHARE and estimate.likelihood < LOST_LIKELIHOOD:
+            reason = f"{region}'s region is lost (it explains {estimate.likelihood:.2f} of the frame)"
+        elif match_share is not None and match_share < LOST_MATCH_SHARE:
+            reason = f"{region}'s region is lost (only {match_share:.2f} of it shows its colours)"
+        else:
             return None
-        hidden = self._hidden.get(region)
+        hidden = self._hidden_by.get((region, partner))
         covered = 0.0 if hidden is None else np.count_nonzero(hidden & view.mask) / np.count_nonzero(view.mask)
-        if covered >= HIDDEN_SHARE:
-            return None
-        return f"{region}'s region is lost (it explains {estimate.likelihood:.2f} of the frame)"
+        return None if covered >= HIDDEN_SHARE else reason
 
     def _track_estimate(self, region: str):
         """The particle filter's estimate of a tracked planar region, else None."""

@@ -50,7 +50,9 @@ class DeformableRegion:
     """A region cut anew each frame; its expected colours are the t = 0 template's, shifted with
     the region's centroid. A cut whose area is more than ``max_area_ratio`` times the t = 0
     region's, or less than its inverse, has leaked into something of the same colours (the egg
-    into the white hand) or lost most of the object: the moved last region stands in for it."""
+    into the white hand) or lost most of the object: the moved last region stands in for it.
+    ``match_share``: the share of the region that showed its expected colours where this frame
+    placed it (1 at t = 0) — how sure the region is of itself."""
 
     max_area_ratio = 1.5
     search_radius_px = 24  # an egg sliding off a tipped blade moves ~15 px in 0.2 s
@@ -64,6 +66,7 @@ class DeformableRegion:
         self._tolerance = SegmentParams().colour_tolerance
         self.view = template
         self._centroid0 = np.argwhere(template.mask).mean(0)
+        self.match_share = 1.0
 
     def step(self, image: np.ndarray, candidate_shifts_px: list[np.ndarray],
              robot_mask: np.ndarray | None = None) -> ObjectView:
@@ -84,7 +87,9 @@ class DeformableRegion:
 
         shift, share = best(0)
         searched, searched_share = best(self.search_radius_px)
-        prior = self._shifted(searched if searched_share > share + self.search_margin else shift)
+        found = searched_share > share + self.search_margin
+        self.match_share = searched_share if found else share
+        prior = self._shifted(searched if found else shift)
         if not prior.any():
             return self.view
         region = segment_deformable(image, prior, colours=self.colours, excluded=robot_mask)
@@ -141,6 +146,12 @@ class RegionTracking:
         for a deformable one."""
         follower = self.followers[name]
         return None if isinstance(follower, DeformableRegion) else follower.estimate
+
+    def match_share(self, name: str) -> float | None:
+        """For a region cut anew each frame, the share of it that showed its expected colours
+        where it was placed this frame (DeformableRegion.match_share); None for a planar one."""
+        follower = self.followers[name]
+        return follower.match_share if isinstance(follower, DeformableRegion) else None
 
     def view(self, name: str) -> ObjectView:
         follower = self.followers[name]

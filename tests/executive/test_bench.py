@@ -54,12 +54,13 @@ def test_a_trial_that_crashes_is_a_failure_with_its_reason(tmp_path):
 
 
 def test_summary_reports_the_delta_error_against_rendered_regions_and_how_often_its_bound_covers_it():
-    def check(delta, true_delta, bound_m=0.006):
+    def check(delta, true_delta, bound_m=0.006, cannot_tell=None):
         return {"relation": "one_way_up", "true_relation": "one_way_up", "delta_m": delta, "true_delta_m": true_delta,
-                "delta_bound_m": bound_m}
+                "delta_bound_m": bound_m, "cannot_tell": cannot_tell}
+    could_not_tell = check([0.0, 0.0], [0.2, 0.0], 0.0, "egg's region is lost")  # measured no δ: left out
     record = {"seed": 0, "status": "success", "success": True, "tree_success": True, "reason": "",
               "attempts": {"cover": 3}, "checks": [check([0.003, 0.004], [0.0, 0.0]), check([0.0, 0.0], [0.0, 0.0]),
-                                                   check([0.01, 0.0], [0.0, 0.0]), check([], None)]}
+                                                   check([0.01, 0.0], [0.0, 0.0]), check([], None), could_not_tell]}
     summary = summarise([record], "t", True)
     assert summary["median_delta_error_mm"] == 5.0
     assert summary["p95_delta_error_mm"] == 9.5  # errors 5, 0 and 10 mm

@@ -57,3 +57,13 @@ def test_egg_that_slid_further_than_the_cut_reaches_is_found_again():
     template = ObjectView(mask=np.any(first != PAN_RGB, axis=-1), appearance=first)
     region = DeformableRegion(template).step(egg_with_yolk((76, 54)), []).mask
     np.testing.assert_allclose(np.argwhere(region).mean(0)[::-1], [76, 54], atol=1.0)
+
+
+def test_a_region_whose_egg_was_taken_away_says_how_little_of_it_shows_its_colours():
+    template = egg_template()
+    region = DeformableRegion(template)
+    region.step(frame_with_egg(hand=False), [])
+    assert region.match_share > 0.9
+    bare_pan = np.full_like(frame_with_egg(hand=False), PAN_RGB)
+    region.step(bare_pan, [])
+    assert region.match_share < 0.1 and np.array_equal(region.view.mask, template.mask)  # it stands in, unsure

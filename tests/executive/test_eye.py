@@ -1,0 +1,62 @@
+"""The executive's camera on scripted regions: a tracked region that lost its object makes the
+check say it cannot tell — unless the pair's other region covers it — and never a relation."""
+
+from types import SimpleNamespace
+
+import numpy as np
+
+from executive.eye import LOST_MATCH_SHARE, Eye
+from executive.specs import DeltaSpec
+from perception.hierarchy import ObjectView, Relation
+from tests.perception.synthetic import compose, flat_view, rectangle
+
+PAN = flat_view(rectangle(0, 120, 0, 160), np.array([40, 40, 45], np.uint8))
+EGG = flat_view(rectangle(40, 70, 50, 90), np.array([235, 235, 225], np.uint8))
+BLADE_APART = flat_view(rectangle(80, 110, 20, 140), np.array([40, 90, 200], np.uint8))
+BLADE_OVER_EGG = flat_view(rectangle(30, 80, 40, 100), np.array([40, 90, 200], np.uint8))
+
+
+class ScriptedTracking:
+    """Regions that stay where they are; the egg's cut reports ``egg_share`` of itself matched."""
+
+    def __init__(self, blade: ObjectView, egg_share: float) -> None:
+        self.views = {"blade": blade, "egg": EGG}
+        self.egg_share = egg_share
+
+    def step(self, image, hidden, robot_mask) -> None:
+        pass
+
+    def view(self, name: str) -> ObjectView:
+        return self.views[name]
+
+    def planar_estimate(self, name: str):
+        return None  # both are cut anew each frame here
+
+    def match_share(self, name: str) -> float:
+        return self.egg_share if name == "egg" else 1.0
+
+
+def check(frame: np.ndarray, blade: ObjectView, egg_share: float):
+    world = SimpleNamespace(camera=None, image_rgb=lambda: frame, robot_mask=lambda: np.zeros(frame.shape[:2], bool))
+    eye = Eye(world, None, ScriptedTracking(blade, egg_share), pairs=(("blade", "egg"),))  # type: ignore[arg-type]
+    eye.perceive()  # the frame before: what the blade covered of the egg then
+    return eye.check_pair("blade", "egg", DeltaSpec(), "blade vs egg")
+
+
+def test_a_cut_region_showing_its_colours_is_judged():
+    observation = check(compose(PAN, EGG, BLADE_APART), BLADE_APART, 0.9)
+    assert observation.cannot_tell is None and observation.relation is Relation.INDEPENDENT
+
+
+def test_a_cut_region_that_no_longer_shows_its_colours_is_lost_not_judged():
+    """The egg pushed away: its last region stands in, over bare pan — which, not being the
+    check's other region, does not count as covering it."""
+    observation = check(compose(PAN, BLADE_APART), BLADE_APART, LOST_MATCH_SHARE - 0.2)
+    assert observation.relation is None
+    assert observation.cannot_tell == "egg's region is lost (only 0.30 of it shows its colours)"
+
+
+def test_a_region_the_checks_other_region_covers_is_judged_however_little_of_it_shows():
+    """The blade come down over the egg: none of the egg shows, and the blade is over it."""
+    observation = check(compose(PAN, EGG, BLADE_OVER_EGG), BLADE_OVER_EGG, 0.0)
+    assert observation.cannot_tell is None and observation.relation is Relation.ONE_WAY_UP
