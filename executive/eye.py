@@ -39,8 +39,9 @@ TRACKING_HIERARCHY = replace(CHECK_HIERARCHY, palette_size=0)
 LOST_LIKELIHOOD = 0.05
 SEEN_SHARE = 0.5
 HIDDEN_SHARE = 0.5
-# A region cut anew each frame (the egg) is lost when less than this share of it shows the colour
-# it is expected to show where it lies: in sight it shows 0.8-0.96 of them (serve_egg), its last
+# A region cut anew each frame (the egg) whose cut failed is lost when less than this share of its
+# stand-in shows the colour it is expected to show where it lies: in sight the egg shows 0.8-0.96
+# of them (serve_egg), a cookie tipped onto a plate 0.44-0.49 (its cut kept all the same), a last
 # region left where the egg was pushed away from 0.3 or none.
 LOST_MATCH_SHARE = 0.5
 # How far a region's centre may be off, in pixels, before any tracking doubt: a rendered mask
@@ -158,8 +159,8 @@ class Eye:
     def _unseen(self, region: str, view: ObjectView, partner: str) -> str | None:
         """Why the region cannot be judged in this frame against ``partner``, or None: out of
         view, or a tracked region lost — a planar one whose best pose explains almost nothing of
-        the frame, a cut one whose expected colours barely show where it lies (the egg pushed
-        out of the pan, its last region standing in) — unless the partner covers most of it (the
+        the frame, a cut one that no cut found and whose expected colours barely show where its
+        last region stands in (the egg pushed out of the pan) — unless the partner covers most of it (the
         pot under its lid explains little, and is where it was; the egg under the blade shows
         none of itself). Only the partner: where the egg was, the pan under it shows."""
         if not view.mask.any():
@@ -167,11 +168,11 @@ class Eye:
         if self.tracking is None:
             return None
         estimate = self._track_estimate(region)
-        match_share = self.tracking.match_share(region)
+        stand_in_share = self.tracking.stand_in_share(region)
         if estimate is not None and estimate.seen_share >= SEEN_SHARE and estimate.likelihood < LOST_LIKELIHOOD:
             reason = f"{region}'s region is lost (it explains {estimate.likelihood:.2f} of the frame)"
-        elif match_share is not None and match_share < LOST_MATCH_SHARE:
-            reason = f"{region}'s region is lost (only {match_share:.2f} of it shows its colours)"
+        elif stand_in_share is not None and stand_in_share < LOST_MATCH_SHARE:
+            reason = f"{region}'s region is lost (no cut found it; only {stand_in_share:.2f} of it shows its colours)"
         else:
             return None
         hidden = self._hidden_by.get((region, partner))

@@ -52,7 +52,8 @@ class DeformableRegion:
     region's, or less than its inverse, has leaked into something of the same colours (the egg
     into the white hand) or lost most of the object: the moved last region stands in for it.
     ``match_share``: the share of the region that showed its expected colours where this frame
-    placed it (1 at t = 0) — how sure the region is of itself."""
+    placed it (1 at t = 0); ``cut_kept``: whether this frame's cut became the region (False: the
+    last one stands in) — together, how sure the region is of itself."""
 
     max_area_ratio = 1.5
     search_radius_px = 24  # an egg sliding off a tipped blade moves ~15 px in 0.2 s
@@ -67,6 +68,7 @@ class DeformableRegion:
         self.view = template
         self._centroid0 = np.argwhere(template.mask).mean(0)
         self.match_share = 1.0
+        self.cut_kept = True
 
     def step(self, image: np.ndarray, candidate_shifts_px: list[np.ndarray],
              robot_mask: np.ndarray | None = None) -> ObjectView:
@@ -94,7 +96,8 @@ class DeformableRegion:
             return self.view
         region = segment_deformable(image, prior, colours=self.colours, excluded=robot_mask)
         ratio = np.count_nonzero(region) / np.count_nonzero(self.template.mask)
-        if not 1.0 / self.max_area_ratio <= ratio <= self.max_area_ratio:
+        self.cut_kept = 1.0 / self.max_area_ratio <= ratio <= self.max_area_ratio
+        if not self.cut_kept:
             region = prior
         moved = (np.argwhere(region).mean(0) - self._centroid0)[::-1]
         self.view = ObjectView(mask=region, appearance=_translated(self.template.appearance, moved))
@@ -147,11 +150,14 @@ class RegionTracking:
         follower = self.followers[name]
         return None if isinstance(follower, DeformableRegion) else follower.estimate
 
-    def match_share(self, name: str) -> float | None:
-        """For a region cut anew each frame, the share of it that showed its expected colours
-        where it was placed this frame (DeformableRegion.match_share); None for a planar one."""
+    def stand_in_share(self, name: str) -> float | None:
+        """For a region cut anew each frame whose cut this frame was not kept (the last region
+        stands in), the share of it that showed its expected colours where it was placed
+        (DeformableRegion.match_share); None when the cut was kept, and for a planar region."""
         follower = self.followers[name]
-        return follower.match_share if isinstance(follower, DeformableRegion) else None
+        if not isinstance(follower, DeformableRegion) or follower.cut_kept:
+            return None
+        return follower.match_share
 
     def view(self, name: str) -> ObjectView:
         follower = self.followers[name]

@@ -32,8 +32,8 @@ class ScriptedTracking:
     def planar_estimate(self, name: str):
         return None  # both are cut anew each frame here
 
-    def match_share(self, name: str) -> float:
-        return self.egg_share if name == "egg" else 1.0
+    def stand_in_share(self, name: str) -> float | None:
+        return self.egg_share if name == "egg" else None  # the egg's cut failed: its last region stands in
 
 
 def check(frame: np.ndarray, blade: ObjectView, egg_share: float):
@@ -53,7 +53,7 @@ def test_a_cut_region_that_no_longer_shows_its_colours_is_lost_not_judged():
     check's other region, does not count as covering it."""
     observation = check(compose(PAN, BLADE_APART), BLADE_APART, LOST_MATCH_SHARE - 0.2)
     assert observation.relation is None
-    assert observation.cannot_tell == "egg's region is lost (only 0.30 of it shows its colours)"
+    assert observation.cannot_tell == "egg's region is lost (no cut found it; only 0.30 of it shows its colours)"
 
 
 def test_a_region_the_checks_other_region_covers_is_judged_however_little_of_it_shows():

@@ -63,7 +63,8 @@ def test_a_region_whose_egg_was_taken_away_says_how_little_of_it_shows_its_colou
     template = egg_template()
     region = DeformableRegion(template)
     region.step(frame_with_egg(hand=False), [])
-    assert region.match_share > 0.9
+    assert region.match_share > 0.9 and region.cut_kept
     bare_pan = np.full_like(frame_with_egg(hand=False), PAN_RGB)
     region.step(bare_pan, [])
-    assert region.match_share < 0.1 and np.array_equal(region.view.mask, template.mask)  # it stands in, unsure
+    assert not region.cut_kept and region.match_share < 0.1
+    assert np.array_equal(region.view.mask, template.mask)  # the last region stands in, unsure of itself
