@@ -96,7 +96,7 @@ class DeformableRegion:
             return self.view
         region = segment_deformable(image, prior, colours=self.colours, excluded=robot_mask)
         ratio = np.count_nonzero(region) / np.count_nonzero(self.template.mask)
-        self.cut_kept = 1.0 / self.max_area_ratio <= ratio <= self.max_area_ratio
+        self.cut_kept = bool(1.0 / self.max_area_ratio <= ratio <= self.max_area_ratio)
         if not self.cut_kept:
             region = prior
         moved = (np.argwhere(region).mean(0) - self._centroid0)[::-1]
