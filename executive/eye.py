@@ -160,9 +160,9 @@ class Eye:
         """Why the region cannot be judged in this frame against ``partner``, or None: out of
         view, or a tracked region lost — a planar one whose best pose explains almost nothing of
         the frame, a cut one that no cut found and whose expected colours barely show where its
-        last region stands in (the egg pushed out of the pan) — unless the partner covers most of it (the
-        pot under its lid explains little, and is where it was; the egg under the blade shows
-        none of itself). Only the partner: where the egg was, the pan under it shows."""
+        last region stands in (the egg pushed out of the pan) — unless the partner covers most
+        of it (the pot under its lid explains little, and is where it was; the egg under the
+        blade shows none of itself). Only the partner: where the egg was, the pan under it shows."""
         if not view.mask.any():
             return f"{region} is not in view"
         if self.tracking is None:

@@ -92,7 +92,8 @@ class DeformableRegion:
         found = searched_share > share + self.search_margin
         self.match_share = searched_share if found else share
         prior = self._shifted(searched if found else shift)
-        if not prior.any():
+        if not prior.any():  # moved out of the image: no cut, the last region stands in
+            self.cut_kept = False
             return self.view
         region = segment_deformable(image, prior, colours=self.colours, excluded=robot_mask)
         ratio = np.count_nonzero(region) / np.count_nonzero(self.template.mask)
