@@ -74,8 +74,14 @@ def _folders_to_show(folder_runs: list[dict], count: int = 5) -> list[int]:
 
 
 def agreement(checks: list[tuple[str, str | None]]) -> tuple[int, int]:
-    judged = [(s, t) for s, t in checks if t is not None]
+    """(checks whose S was the segmentation's relation, checks that named one): a check that
+    could not tell named none, and is counted apart (cannot_tell)."""
+    judged = [(s, t) for s, t in checks if t is not None and s != "cannot_tell"]
     return sum(s == t for s, t in judged), len(judged)
+
+
+def cannot_tell(checks: list[tuple[str, str | None]]) -> int:
+    return sum(s == "cannot_tell" for s, _ in checks)
 
 
 def main() -> None:
@@ -118,6 +124,7 @@ def main() -> None:
                                               for r in records) / len(records),
                       "agreement_on_successes": agreement(pairs(won)),
                       "agreement_on_failures": agreement(pairs(lost)),
+                      "cannot_tell": cannot_tell(pairs(won) + pairs(lost)),
                       "failures": [f"seed {r['seed']}: {r['status']}, {r['reason']}" for r in lost]}
     windows = {i: [a for a, s in zip(folder_table.ANGLES_DEG, row) if s == "s"] for i, row in rows.items()}
     shown_folders = _folders_to_show(folder_runs)
@@ -178,7 +185,9 @@ def markdown(rows: dict, exp1: dict, exp2: dict, args, figures: dict) -> str:
         f"| estimator on successful manipulations | 10/10 | {share(open_loop['agreement_on_successes'])} open loop, "
         f"{share(recovery['agreement_on_successes'])} with recovery |",
         f"| estimator on failed manipulations | 32/34 | {share(open_loop['agreement_on_failures'])} open loop, "
-        f"{share(recovery['agreement_on_failures'])} with recovery |", "",
+        f"{share(recovery['agreement_on_failures'])} with recovery |",
+        f"| checks that could not tell (counted apart from the above) | — | {open_loop['cannot_tell']} open loop, "
+        f"{recovery['cannot_tell']} with recovery |", "",
         "Failed trials with recovery, the tree's last word on each:", "",
         *([f"- {line}" for line in recovery["failures"]] or ["- none"]), "",
         "## Where this differs from the paper, and why", "",
