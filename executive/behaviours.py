@@ -205,8 +205,9 @@ class HierarchyCheck(py_trees.behaviour.Behaviour):
 class Condition(HierarchyCheck):
     """A ``check:`` item: the operation's check on its own, with no skill or policy loop around
     it — SUCCESS when the camera shows the goal now, FAILURE when it does not or cannot tell
-    (after the same looks again). In an open-loop run it is logged and counts as not met: the
-    blind robot does every action."""
+    (after the same looks again). In an open-loop run it is logged and the blind robot does
+    every action: in a fallback it counts as not met (the fallback's action runs), elsewhere it
+    is passed over (the steps after it run; the run vouches for nothing either way)."""
 
     @property
     def attempt(self) -> int:
@@ -214,8 +215,11 @@ class Condition(HierarchyCheck):
 
     def _decided(self, met: bool) -> Status:
         if self.context.open_loop:
-            self.feedback_message += " — open loop: counted as not met"
-            return Status.FAILURE
+            if isinstance(self.parent, py_trees.composites.Selector):
+                self.feedback_message += " — open loop: counted as not met"
+                return Status.FAILURE
+            self.feedback_message += " — open loop: passed over"
+            return Status.SUCCESS
         return Status.SUCCESS if met else Status.FAILURE
 
 

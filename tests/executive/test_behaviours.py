@@ -8,7 +8,7 @@ import py_trees
 import pytest
 from py_trees.common import Status
 
-from executive.behaviours import HierarchyCheck, RecoveryAction, SkillAction
+from executive.behaviours import Condition, HierarchyCheck, RecoveryAction, SkillAction
 from executive.board import step_blackboard
 from executive.context import RunContext
 from executive.eye import Observation
@@ -170,3 +170,16 @@ def test_an_open_loop_check_logs_a_miss_and_does_not_act_on_it():
     assert look["relation"] == "independent" and look["goal_met"] is False
     assert check.blackboard.relation is Relation.INDEPENDENT
     assert check.feedback_message.endswith("open loop: not acted on")
+
+
+def test_an_open_loop_condition_makes_a_fallback_act_and_is_passed_over_elsewhere():
+    """The blind robot does every action: a check before a fallback's action counts as not met,
+    a check that ends a sequence lets the sequence end as it would have."""
+    step, scene = bound_scoop_step(), ClockedWorld()
+    context = RunContext(world=scene, eye=ScriptedEye([seen(Relation.ONE_WAY_DOWN, 0.001, 0.001)] * 2),
+                         recovery=False, open_loop=True)
+    in_fallback, last = Condition("there already?", step, context), Condition("still there?", step, context)
+    py_trees.composites.Selector("fallback", memory=True, children=[in_fallback, py_trees.behaviours.Success("act")])
+    py_trees.composites.Sequence("steps", memory=True, children=[py_trees.behaviours.Success("act"), last])
+    assert tick_check(in_fallback, scene) == [Status.FAILURE]
+    assert tick_check(last, scene) == [Status.SUCCESS] and last.feedback_message.endswith("open loop: passed over")
