@@ -53,9 +53,6 @@ import numpy as np
 
 from perception import colour, surroundings, template_fit
 
-# An HxWx3 uint8 image as its three HxW uint8 colour planes (R, G, B): OpenCV's per-plane
-# arithmetic is several times faster than its interleaved one here.
-Planes = tuple[np.ndarray, ...]
 
 class Relation(enum.Enum):
     """Hierarchical state of two image regions (paper, Fig. 3 and Eq. 7)."""
