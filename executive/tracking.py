@@ -15,14 +15,16 @@ import cv2
 import numpy as np
 
 from perception.hierarchy import ObjectView
+from perception.misalignment import region_centroid_px
+from perception.registration import register
 from perception.segment import (
     SegmentParams,
     best_label_match_shift,
-    colour_labels,
+    expected_labels,
     reference_colours,
     segment_deformable,
 )
-from perception.tracker import PlanarTracker, TrackerParams, TrackEstimate
+from perception.tracker import PlanarTracker, TrackerParams, TrackEstimate, back_project_to_plane
 from skills.world import World
 
 # Fewer samples than the tracker's defaults: checks need a region every 0.2 s, and the
@@ -37,6 +39,10 @@ RELEASE_PROPOSAL_SHARE = 0.5
 # under what covers it (the pot under the lid: at a quarter it drifted 4 px in 14 s).
 RESTING_TRACKER = replace(EXECUTIVE_TRACKER, translation_sigma_m=(0.0001, 0.0001, 0.00003),
                           rotation_sigma_rad=(0.0001, 0.0001, 0.0005))
+# How far a planar region's centre may be off, in pixels, where the frame registers it
+# (perception.registration): a third of a pixel, three times the worst of fifty noisy discs
+# (tests/perception/test_registration.py) — a render's shading and a lid's tilt are not in those.
+REGISTERED_CENTRE_PX = 0.35
 
 
 def _translated(image: np.ndarray, shift_px: np.ndarray) -> np.ndarray:
@@ -79,7 +85,7 @@ class DeformableRegion:
         region off the white hand: the hand has no yolk; and ``robot_mask`` (HxW bool, the
         robot's links drawn at its joints) is never the object: while the blade covers the egg,
         the white hand beside it is not a better match."""
-        expected = self._expected_labels()
+        expected = expected_labels(self.view.mask, self.view.appearance, self.colours, self._tolerance)
 
         def best(radius_px: int) -> tuple[np.ndarray, float]:
             found = [best_label_match_shift(image, self.view.mask, expected, self.colours, self._tolerance,
@@ -104,16 +110,6 @@ class DeformableRegion:
         self.view = ObjectView(mask=region, appearance=_translated(self.template.appearance, moved))
         return self.view
 
-    def _expected_labels(self) -> np.ndarray:
-        """colour_labels of the region's expected appearance, within the region's bounding box
-        (the only part the match reads; −1 elsewhere)."""
-        labels = np.full(self.view.mask.shape, -1, np.int64)
-        rows, cols = np.nonzero(self.view.mask)
-        if len(rows):
-            box = slice(rows.min(), rows.max() + 1), slice(cols.min(), cols.max() + 1)
-            labels[box] = colour_labels(self.view.appearance[box], self.colours, self._tolerance)
-        return labels
-
     def _shifted(self, shift_px: np.ndarray) -> np.ndarray:
         return _translated(self.view.mask.astype(np.uint8), shift_px) > 0
 
@@ -126,6 +122,8 @@ class RegionTracking:
         self.world = world
         self.regions = {name: world.regions[name] for name in names}
         self.followers: dict[str, PlanarTracker | DeformableRegion] = {}
+        self._reference_colours: dict[str, np.ndarray] = {}
+        self._registered: dict[str, TrackEstimate] = {}
         self._tool_poses = self._hand_poses()
         for name, (obj, _) in self.regions.items():
             start = world.start_region(name)
@@ -135,6 +133,7 @@ class RegionTracking:
                 params = EXECUTIVE_TRACKER if obj in self._tool_poses else RESTING_TRACKER
                 self.followers[name] = PlanarTracker(world.camera, start.view, start.transform_object_to_world, rng,
                                                      params)
+                self._reference_colours[name] = reference_colours(start.view.appearance, start.view.mask)
 
     def _hand_poses(self) -> dict[str, np.ndarray]:
         """Each arm's tool pose now, from its joint encoders, by the object it holds."""
@@ -146,10 +145,13 @@ class RegionTracking:
         return poses
 
     def planar_estimate(self, name: str) -> TrackEstimate | None:
-        """The particle filter's estimate of a planar region (pose, spread, likelihood); None
-        for a deformable one."""
+        """The estimate of a planar region (pose, spread, likelihood): the particle filter's,
+        moved onto the frame where the frame registers it (its spread then the registration's);
+        None for a deformable one."""
         follower = self.followers[name]
-        return None if isinstance(follower, DeformableRegion) else follower.estimate
+        if isinstance(follower, DeformableRegion):
+            return None
+        return self._registered.get(name, follower.estimate)
 
     def stand_in_share(self, name: str) -> float | None:
         """For a region cut anew each frame whose cut this frame was not kept (the last region
@@ -162,7 +164,7 @@ class RegionTracking:
 
     def view(self, name: str) -> ObjectView:
         follower = self.followers[name]
-        return follower.view if isinstance(follower, DeformableRegion) else follower.estimate.view
+        return follower.view if isinstance(follower, DeformableRegion) else self.planar_estimate(name).view
 
     def step(self, image: np.ndarray, hidden: dict[str, np.ndarray], robot_mask: np.ndarray | None = None) -> None:
         """Follow every region into ``image``; ``hidden``: where each was covered last frame;
@@ -186,11 +188,34 @@ class RegionTracking:
                 grip = self.world.knowledge.transforms_object_to_tool[obj]
                 tracker.propose(self._tool_poses[obj] @ grip, RELEASE_PROPOSAL_SHARE)
             tracker.step(image, motion, hidden.get(name))
+        self._registered = {}
+        for name, tracker in planar.items():
+            registered = self._register(name, tracker, image, robot_mask)
+            if registered is not None:
+                self._registered[name] = registered
         in_hand = [name for name in planar if self.regions[name][0] in hands]
         for name, follower in self.followers.items():
             if isinstance(follower, DeformableRegion):
                 follower.step(image, self._carrier_shifts_px(before, name, in_hand), robot_mask)
         self._tool_poses = hands
+
+    def _register(self, name: str, tracker: PlanarTracker, image: np.ndarray,
+                  robot_mask: np.ndarray | None) -> TrackEstimate | None:
+        """The tracker's estimate moved in its object's plane by the shift at which the frame
+        shows the region (perception.registration), its spread REGISTERED_CENTRE_PX there;
+        None where the frame does not place it. The particles are left as they are."""
+        estimate = tracker.estimate
+        registration = register(image, estimate.view, self._reference_colours[name], excluded=robot_mask)
+        if registration is None:
+            return None
+        centre = region_centroid_px(estimate.view.mask)
+        pixels = np.array([centre, centre + registration.shift_px, centre + [1.0, 0.0]])
+        origin, moved, one_pixel = back_project_to_plane(tracker.camera, pixels, estimate.pose)
+        pose = estimate.pose.copy()
+        pose[:3, 3] += moved - origin
+        sigma_m = REGISTERED_CENTRE_PX * float(np.linalg.norm(one_pixel - origin))
+        return replace(estimate, pose=pose, view=tracker.view_at(pose),
+                       spread_world_m=np.array([sigma_m, sigma_m, estimate.spread_world_m[2]]))
 
     def _carrier_shifts_px(self, before: dict[str, np.ndarray], name: str,
                            carriers: list[str]) -> list[np.ndarray]:

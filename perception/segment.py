@@ -116,16 +116,36 @@ def colour_labels(image: np.ndarray, colours: np.ndarray, tolerance: float) -> n
     return labels
 
 
-def best_label_match_shift(image: np.ndarray, mask: np.ndarray, expected_labels: np.ndarray,
-                           colours: np.ndarray, tolerance: float, radius_px: int,
-                           centre_shift_px: np.ndarray = np.zeros(2),
-                           excluded: np.ndarray | None = None) -> tuple[np.ndarray, float]:
-    """The shift (dx, dy) [px] within ±radius_px of ``centre_shift_px`` that moves ``mask`` onto
-    the image where most of its pixels show the reference colour they are expected to
-    (``expected_labels``: colour_labels of the region's expected appearance), and that share.
-    Where the colours lie matters, not only which: a white hand has no yolk in its middle; and
-    ``excluded`` pixels (HxW bool: the robot's own links) show no reference colour at all.
-    Ties go to the shift nearest the centre."""
+def expected_labels(mask: np.ndarray, appearance: np.ndarray, colours: np.ndarray, tolerance: float) -> np.ndarray:
+    """colour_labels of a region's expected appearance within the region's bounding box (the
+    only part a match reads); −1 elsewhere, and everywhere for an empty region."""
+    labels = np.full(mask.shape, -1, np.int64)
+    rows, cols = np.nonzero(mask)
+    if len(rows):
+        box = slice(rows.min(), rows.max() + 1), slice(cols.min(), cols.max() + 1)
+        labels[box] = colour_labels(appearance[box], colours, tolerance)
+    return labels
+
+
+@dataclass(frozen=True)
+class ShareSurface:
+    """How well ``mask`` lands on its expected colours at each whole-pixel shift: share[i, j] at
+    the shift (shift_u[i, j], shift_v[i, j]) [px] — the share of the mask's pixels that show the
+    reference colour they are expected to."""
+
+    share: np.ndarray
+    shift_u: np.ndarray
+    shift_v: np.ndarray
+
+
+def label_match_shares(image: np.ndarray, mask: np.ndarray, expected_labels: np.ndarray,
+                       colours: np.ndarray, tolerance: float, radius_px: int,
+                       centre_shift_px: np.ndarray = np.zeros(2),
+                       excluded: np.ndarray | None = None) -> ShareSurface | None:
+    """The share surface over the shifts within ±radius_px of ``centre_shift_px``; None when the
+    search window leaves the image or the mask expects no reference colour. Where the colours
+    lie matters, not only which: a white hand has no yolk in its middle; and ``excluded`` pixels
+    (HxW bool: the robot's own links) show no reference colour at all."""
     rows, cols = np.nonzero(mask)
     top, bottom, left, right = rows.min(), rows.max() + 1, cols.min(), cols.max() + 1
     height, width = mask.shape
@@ -134,7 +154,7 @@ def best_label_match_shift(image: np.ndarray, mask: np.ndarray, expected_labels:
     crop_bottom = min(bottom + centre_v + radius_px, height)
     crop_right = min(right + centre_u + radius_px, width)
     if crop_bottom - crop_top < bottom - top or crop_right - crop_left < right - left:
-        return np.asarray(centre_shift_px, float), 0.0  # the search window left the image
+        return None
     labels = colour_labels(image[crop_top:crop_bottom, crop_left:crop_right], colours, tolerance)
     if excluded is not None:
         labels[excluded[crop_top:crop_bottom, crop_left:crop_right]] = -1
@@ -148,10 +168,27 @@ def best_label_match_shift(image: np.ndarray, mask: np.ndarray, expected_labels:
         counts = cv2.matchTemplate((labels == k).astype(np.float32), kernel, cv2.TM_CCORR)
         agreeing = counts if agreeing is None else agreeing + counts
     if agreeing is None:
+        return None
+    shift_v, shift_u = np.mgrid[0:agreeing.shape[0], 0:agreeing.shape[1]]
+    return ShareSurface(agreeing / float(np.count_nonzero(window_mask)),
+                        shift_u + crop_left - left, shift_v + crop_top - top)
+
+
+def best_label_match_shift(image: np.ndarray, mask: np.ndarray, expected_labels: np.ndarray,
+                           colours: np.ndarray, tolerance: float, radius_px: int,
+                           centre_shift_px: np.ndarray = np.zeros(2),
+                           excluded: np.ndarray | None = None) -> tuple[np.ndarray, float]:
+    """The shift (dx, dy) [px] within ±radius_px of ``centre_shift_px`` that moves ``mask`` onto
+    the image where most of its pixels show the reference colour they are expected to
+    (``expected_labels``: colour_labels of the region's expected appearance), and that share
+    (label_match_shares; 0 at the centre when there is no surface). Ties go to the shift
+    nearest the centre."""
+    surface = label_match_shares(image, mask, expected_labels, colours, tolerance, radius_px,
+                                 centre_shift_px, excluded)
+    if surface is None:
         return np.asarray(centre_shift_px, float), 0.0
-    share = agreeing / float(np.count_nonzero(window_mask))
-    shift_v, shift_u = np.mgrid[0:share.shape[0], 0:share.shape[1]]
-    shift_v, shift_u = shift_v + crop_top - top, shift_u + crop_left - left
-    distance = (shift_u - centre_u) ** 2 + (shift_v - centre_v) ** 2
-    best = np.lexsort((distance.ravel(), -np.round(share.ravel(), 4)))[0]
-    return np.array([shift_u.ravel()[best], shift_v.ravel()[best]], float), float(share.ravel()[best])
+    centre_u, centre_v = (int(round(c)) for c in centre_shift_px)
+    distance = (surface.shift_u - centre_u) ** 2 + (surface.shift_v - centre_v) ** 2
+    best = np.lexsort((distance.ravel(), -np.round(surface.share.ravel(), 4)))[0]
+    return (np.array([surface.shift_u.ravel()[best], surface.shift_v.ravel()[best]], float),
+            float(surface.share.ravel()[best]))

@@ -221,6 +221,10 @@ class PlanarTracker:
         self.particles[chosen] = np.asarray(pose, float)
         self.follow_share[chosen] = 1.0
 
+    def view_at(self, pose: np.ndarray) -> ObjectView:
+        """The template carried to ``pose`` (4x4, object to world): its amodal mask and colours."""
+        return self._estimate_view(pose, self.estimate.likelihood).view
+
     # --- internals -----------------------------------------------------------------------------
     def _colour_tolerance(self, image: np.ndarray) -> float:
         """L1 within which a pixel has the target's colour: the set tolerance, or half the distance

@@ -47,12 +47,19 @@ def take_hold(world, hand: str, object_name: str, reach_above_m: float = 0.06) -
 
 
 def let_go(world, hand: str, object_name: str, retreat_m=(0.0, 0.0, 0.08)) -> list:
-    """Open the hand and withdraw it by ``retreat_m`` (x, y, z) [m, world]: up, and aside where
-    the hand would hide a small object from the camera."""
+    """Open the hand and withdraw it by ``retreat_m`` (x, y, z) [m, world]: up first, then aside
+    where the hand would hide the object from the camera — the open fingers still stand about a
+    lid's knob, and going aside at once drags the lid, and the pot it sits in, along."""
     arm = world.arms[hand]
-    retreat = np.asarray(retreat_m, float)
-    return [Release(f"release_{object_name}", arm),
-            slide("retreat", arm, retreat, max(0.5, 4.0 * float(np.linalg.norm(retreat))), world.control_period_s)]
+    period = world.control_period_s
+    up = np.array([0.0, 0.0, float(retreat_m[2])])
+    aside = np.array([float(retreat_m[0]), float(retreat_m[1]), 0.0])
+    motions = [Release(f"release_{object_name}", arm)]
+    if up.any():
+        motions.append(slide("retreat", arm, up, max(0.5, 4.0 * abs(float(up[2]))), period))
+    if aside.any():
+        motions.append(slide("retreat_aside", arm, aside, max(0.5, 4.0 * float(np.linalg.norm(aside))), period))
+    return motions
 
 
 def make_place_on(world, params: Mapping[str, Any], theta: np.ndarray | None):

@@ -1,10 +1,15 @@
 """The executive's region followers on synthetic frames: a deformable region whose cut leaks
-into something of its colours keeps its last region instead."""
+into something of its colours keeps its last region instead; a planar region in full view is
+placed by the frame, one half hidden keeps the particle filter's estimate."""
+
+from dataclasses import dataclass, field
 
 import numpy as np
 
-from executive.tracking import DeformableRegion
+from executive.tracking import REGISTERED_CENTRE_PX, DeformableRegion, RegionTracking
 from perception.hierarchy import ObjectView
+from perception.misalignment import PinholeCamera
+from skills.world import StartRegion
 
 PAN_RGB, EGG_RGB = (40, 40, 45), (235, 235, 225)
 
@@ -68,3 +73,49 @@ def test_a_region_whose_egg_was_taken_away_says_how_little_of_it_shows_its_colou
     region.step(bare_pan, [])
     assert not region.cut_kept and region.match_share < 0.1
     assert np.array_equal(region.view.mask, template.mask)  # the last region stands in, unsure of itself
+
+
+# A camera 1 m above the table looking straight down: 200 px focal length, 5 mm a pixel on it.
+DOWN = PinholeCamera(fx_px=200.0, fy_px=200.0, cx_px=99.5, cy_px=79.5,
+                     transform_camera_to_world=np.array([[1.0, 0, 0, 0], [0, -1.0, 0, 0], [0, 0, -1.0, 1.0], [0, 0, 0, 1]]))
+MM_PER_PX = 5.0
+LID_RGB, TABLE_RGB = (217, 217, 77), (190, 170, 140)
+
+
+def frame_with_lid(centre_uv, hand: bool = False) -> np.ndarray:
+    rows, cols = np.mgrid[0:160, 0:200]
+    image = np.full((160, 200, 3), TABLE_RGB, np.uint8)
+    image[(cols - centre_uv[0]) ** 2 + (rows - centre_uv[1]) ** 2 <= 30 ** 2] = LID_RGB
+    if hand:
+        image[40:120, 100:170] = (235, 235, 235)
+    return image
+
+
+@dataclass
+class LidOnTable:
+    """A world of one resting lid, seen by DOWN, that no hand holds."""
+
+    camera: PinholeCamera = DOWN
+    regions: dict = field(default_factory=lambda: {"lid": ("lid", None)})
+    arms: dict = field(default_factory=dict)
+
+    def start_region(self, name):
+        image = frame_with_lid((99.5, 79.5))
+        return StartRegion(ObjectView(mask=np.all(image == LID_RGB, axis=-1), appearance=image), np.eye(4))
+
+
+def test_a_resting_region_in_full_view_is_placed_by_the_frame_and_says_how_sure():
+    """The lid lies 0.4 px (2 mm) right of where it was taken: the particles, all but still,
+    stay put; the estimate moves onto the frame, its spread REGISTERED_CENTRE_PX."""
+    tracking = RegionTracking(LidOnTable(), ["lid"], (), np.random.default_rng(0))
+    tracking.step(frame_with_lid((99.9, 79.5)), {})
+    estimate = tracking.planar_estimate("lid")
+    assert abs(estimate.pose[0, 3] * 1e3 - 0.4 * MM_PER_PX) < 0.1 * MM_PER_PX
+    assert abs(tracking.followers["lid"].estimate.pose[0, 3]) < 0.1e-3
+    assert np.allclose(estimate.spread_world_m[:2] * 1e3, REGISTERED_CENTRE_PX * MM_PER_PX)
+
+
+def test_a_region_half_under_a_hand_keeps_the_particle_filters_estimate():
+    tracking = RegionTracking(LidOnTable(), ["lid"], (), np.random.default_rng(0))
+    tracking.step(frame_with_lid((99.9, 79.5), hand=True), {})
+    assert tracking.planar_estimate("lid") is tracking.followers["lid"].estimate

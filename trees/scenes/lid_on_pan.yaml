@@ -37,7 +37,8 @@ regions:
   pot: pot
   table: table
 skills:
-  place_lid: {skill: place_on, hand: right, object: lid, onto: pot, rest_height_m: 0.078, approach_m: 0.052}
+  place_lid: {skill: place_on, hand: right, object: lid, onto: pot, rest_height_m: 0.078, approach_m: 0.052,
+              retreat_m: [0.0, -0.15, 0.15]}
   take_lid_off: {skill: take_off, hand: right, object: lid, to: aside}
   grip_harder: {skill: grip_harder, hand: right, object: lid}
 truths:                     # evaluation only: the simulator's state
