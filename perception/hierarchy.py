@@ -36,6 +36,13 @@ evidence:
    verdict (one side seen, the other not) is conclusive only if what could be the other side
    is less than a side needs: the pixels that matched both templates without deciding, as
    coherent as votes, and the other side's votes before the opening (a thin strip of it).
+6. A mutual verdict is looked at again: each side's votes must also stand against the other
+   template at every shift up to ``boundary_margin_px`` — the other's patch farther by the
+   margin at its best shift. A template only its plain pixels could align may be two pixels
+   off its print, and then each edge of a mark on the top sheet matches the print or paper of
+   the sheet beneath it better than the top sheet's own template: votes for a side that does
+   not show. (Only mutual verdicts pay for the 25 shifted distances; a one-way verdict counts
+   the other side's unchecked votes against itself, which is the cautious way.)
 
 All colour distances are L1 over RGB in grey levels, as in the paper, saturated at 255: every
 threshold lies below that, so the saturation never changes a decision. Step 2 is
@@ -306,20 +313,34 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
     pixels = tuple(cv2.split(image[crop]))
     occluder = None if occluder_mask is None else occluder_mask[crop]
     palette = surroundings.palette(image, view_a.mask | view_b.mask, occluder_mask, params)
-    masks, raw_a_px, raw_b_px = _classify(
-        overlap_crop, usable, (colour.distance(pixels, lit_a), colour.distance(pixels, lit_b)),
-        colour.distance(lit_a, lit_b), (fit_a.tolerance, fit_b.tolerance), params, occluder,
-        surroundings.palette_distance(pixels, palette))
+    distances = (colour.distance(pixels, lit_a), colour.distance(pixels, lit_b))
+    contrast = colour.distance(lit_a, lit_b)
+    palette_distance = surroundings.palette_distance(pixels, palette)
+
+    def classify_and_decide(rivals=None):
+        masks, raw_a_px, raw_b_px = _classify(overlap_crop, usable, distances, contrast,
+                                              (fit_a.tolerance, fit_b.tolerance), params, occluder,
+                                              palette_distance, rivals)
+        count = {label: cv2.countNonZero(mask) for label, mask in masks.items()}
+        # Undecided pixels in a patch a side's vote could fill: what a one-way verdict cannot rule out.
+        undecided_px = cv2.countNonZero(_open(masks[PixelLabel.AMBIGUOUS], params.coherence_px))
+        return masks, count, _decide(overlap_px - count[PixelLabel.BOUNDARY], count[PixelLabel.VOTE_A],
+                                     count[PixelLabel.VOTE_B], raw_a_px, raw_b_px, undecided_px, params)
+
+    masks, count, (relation, conclusive) = classify_and_decide()
+    if relation is Relation.MUTUAL:
+        # Both sides show, says a first look; each side's votes must also stand against the
+        # other template shifted by up to the margin — a mark of the top sheet's print,
+        # misregistered by two pixels, lands beside a mark of the sheet under it.
+        box = (y0, y1, x0, x1)
+        masks, count, (relation, conclusive) = classify_and_decide(
+            (_shifted_distances(pixels, view_b.appearance, box, fit_b, margin),
+             _shifted_distances(pixels, view_a.appearance, box, fit_a, margin)))
 
     labels = np.zeros(usable.shape, np.uint8)
     for label, mask in masks.items():
         cv2.bitwise_or(labels, cv2.bitwise_and(mask, int(label)), dst=labels)  # type: ignore[call-overload]
-    count = {label: cv2.countNonZero(mask) for label, mask in masks.items()}
     usable_px = overlap_px - count[PixelLabel.BOUNDARY]
-    # Undecided pixels in a patch a side's vote could fill: what a one-way verdict cannot rule out.
-    undecided_px = cv2.countNonZero(_open(masks[PixelLabel.AMBIGUOUS], params.coherence_px))
-    relation, conclusive = _decide(usable_px, count[PixelLabel.VOTE_A], count[PixelLabel.VOTE_B],
-                                   raw_a_px, raw_b_px, undecided_px, params)
     return HierarchyResult(
         relation=relation, overlap_px=overlap_px, usable_px=usable_px,
         votes_a_px=count[PixelLabel.VOTE_A], votes_b_px=count[PixelLabel.VOTE_B],
@@ -334,7 +355,8 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
 def _classify(overlap: np.ndarray, usable: np.ndarray, distances: tuple[np.ndarray, np.ndarray],
               contrast: np.ndarray, tolerances: tuple[float, float], params: HierarchyParams,
               occluder: np.ndarray | None = None,
-              surroundings: np.ndarray | None = None) -> tuple[dict[PixelLabel, np.ndarray], int, int]:
+              surroundings: np.ndarray | None = None,
+              rivals: tuple[list[np.ndarray], list[np.ndarray]] | None = None) -> tuple[dict[PixelLabel, np.ndarray], int, int]:
     """Split the overlap into disjoint uint8 (0/255) masks, one per PixelLabel but OUTSIDE.
 
     distances: each pixel's L1 distance to the lit templates A and B; contrast: the templates'
@@ -342,7 +364,9 @@ def _classify(overlap: np.ndarray, usable: np.ndarray, distances: tuple[np.ndarr
     and B, are matched; occluder: bool, pixels that match neither; surroundings: each pixel's
     distance to the colours around the pair (uint8), or None: a pixel they explain about as
     well as the nearer template (within vote_margin) matches neither — a third body reaching
-    over the pair looks like itself beyond it too.
+    over the pair looks like itself beyond it too; rivals: for A's votes B's distances, for B's
+    A's, at each shift up to the margin, or None — a side votes only where, at every one of
+    those shifts, the other template's patch is farther by the margin too.
 
     A pixel's evidence is the mean over the matched pixels of its patch_px² patch; where that
     does not decide (the templates differ too little there: a light paper on a paper of a near
@@ -374,6 +398,9 @@ def _classify(overlap: np.ndarray, usable: np.ndarray, distances: tuple[np.ndarr
     near_margin = params.vote_margin * near_count
     raw_a = matched & sharp & matched_a & (near_difference >= near_margin)
     raw_b = matched & sharp & matched_b & (near_difference <= -near_margin)
+    if rivals is not None:
+        raw_a &= _stands_against_shifts(pool, distance_a, rivals[0], params.patch_px, near_margin)
+        raw_b &= _stands_against_shifts(pool, distance_b, rivals[1], params.patch_px, near_margin)
     # The wide patches, only where the near ones leave something: most pairs need none.
     soft = np.zeros_like(sharp)
     if (~sharp & (usable > 0)).any() or (matched & ~(raw_a | raw_b)).any():
@@ -384,8 +411,13 @@ def _classify(overlap: np.ndarray, usable: np.ndarray, distances: tuple[np.ndarr
         wide_count, wide_a, wide_b = _patch_sums(pool, distances, params.wide_patch_px)
         wide_margin = (params.vote_margin * params.patch_px / params.wide_patch_px) * wide_count
         wide_difference = wide_b - wide_a
-        raw_a |= undecided & (wide_a <= tolerance_a * wide_count) & (wide_difference >= wide_margin)
-        raw_b |= undecided & (wide_b <= tolerance_b * wide_count) & (wide_difference <= -wide_margin)
+        wide_votes_a = undecided & (wide_a <= tolerance_a * wide_count) & (wide_difference >= wide_margin)
+        wide_votes_b = undecided & (wide_b <= tolerance_b * wide_count) & (wide_difference <= -wide_margin)
+        if rivals is not None:
+            wide_votes_a &= _stands_against_shifts(pool, distance_a, rivals[0], params.wide_patch_px, wide_margin)
+            wide_votes_b &= _stands_against_shifts(pool, distance_b, rivals[1], params.wide_patch_px, wide_margin)
+        raw_a |= wide_votes_a
+        raw_b |= wide_votes_b
     contrasted = _u8(sharp | soft)
     candidate = cv2.bitwise_and(pool, contrasted)
     raw_a_u8, raw_b_u8 = _u8(raw_a), _u8(raw_b)
@@ -402,6 +434,27 @@ def _classify(overlap: np.ndarray, usable: np.ndarray, distances: tuple[np.ndarr
         PixelLabel.VOTE_B: votes_b,
     }
     return masks, cv2.countNonZero(raw_a_u8), cv2.countNonZero(raw_b_u8)
+
+
+def _shifted_distances(pixels: colour.Planes, appearance: np.ndarray, box: tuple[int, int, int, int],
+                       fit: template_fit.TemplateFit, margin_px: int) -> list[np.ndarray]:
+    """The frame's distance (uint8) to the lit template at its fitted shift plus every shift up
+    to ``margin_px`` each way, over the box."""
+    dy0, dx0 = fit.shift_yx
+    return [colour.distance(pixels, colour.lit_planes(colour.window(appearance, box, (dy0 + dy, dx0 + dx)), fit.gain))
+            for dy in range(-margin_px, margin_px + 1) for dx in range(-margin_px, margin_px + 1)]
+
+
+def _stands_against_shifts(pool: np.ndarray, own: np.ndarray, shifted: list[np.ndarray], patch_px: int,
+                           margin_sums: np.ndarray) -> np.ndarray:
+    """Where the rival's patch sum, at its best shift, exceeds the side's own by the margin
+    (``margin_sums``: the margin times each patch's count), bool."""
+    own_sum = _patch_sums(pool, (own,), patch_px)[1]
+    best = None
+    for distance in shifted:
+        rival_sum = _patch_sums(pool, (distance,), patch_px)[1]
+        best = rival_sum if best is None else np.minimum(best, rival_sum)
+    return best - own_sum >= margin_sums
 
 
 def _mostly(condition: np.ndarray, patch_px: int) -> np.ndarray:

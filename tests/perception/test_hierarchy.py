@@ -221,6 +221,35 @@ def test_a_coherent_patch_matching_both_templates_leaves_one_way_inconclusive():
     assert not result.conclusive
 
 
+def test_print_misregistered_beside_the_hidden_sheets_print_does_not_make_mutual():
+    """A lies on B, B's print hidden under A's; A's template (its own pixels plain: no shift to
+    fit) is two rows off its print. Either edge of the print then matches B's print or B's
+    paper better than A's template — 135 px of coherent votes for B, "mutual", before each side's
+    votes had to stand against the other template shifted by up to the margin. Now B's votes
+    fall to A shifted, and the rows they leave undecided keep one-way from being sure."""
+    paper_a, paper_b, ink = (223, 159, 147), (213, 150, 160), (30, 5, 6)
+
+    def box(rows, cols):
+        mask = np.zeros((60, 80), bool)
+        mask[rows[0]:rows[1], cols[0]:cols[1]] = True
+        return mask
+
+    def template(mask, paper, print_mask):
+        appearance = np.zeros((60, 80, 3), np.uint8)
+        appearance[mask] = paper
+        appearance[print_mask & mask] = ink
+        return ObjectView(mask=mask, appearance=appearance)
+
+    mask_a, mask_b = box((10, 50), (10, 70)), box((4, 46), (4, 40))
+    image = np.full((60, 80, 3), (120, 100, 80), np.uint8)
+    image[mask_b], image[mask_a], image[box((18, 28), (14, 36))] = paper_b, paper_a, ink
+    image = np.clip(image + np.random.default_rng(0).normal(0, 6, image.shape), 0, 255).astype(np.uint8)
+    result = estimate_hierarchy(image, template(mask_a, paper_a, box((20, 30), (14, 36))),
+                                template(mask_b, paper_b, box((8, 28), (12, 38))))
+    assert result.relation is Relation.ONE_WAY_UP and not result.conclusive
+    assert result.votes_b_px == 0
+
+
 def test_templates_exactly_min_wide_contrast_apart_decide_over_the_whole_overlap():
     """Flat papers 10 grey levels apart: every usable pixel's wide patch reaches the contrast it
     needs — exactly, not as float rounding has it — and votes."""
