@@ -34,8 +34,8 @@ TRACKING_HIERARCHY = replace(CHECK_HIERARCHY, palette_size=0)
 
 # A tracked region in sight whose best pose explains less than this of the frame is lost, not
 # followed (the lid left on the pot while the hand thought to hold it moved away; the pot
-# lifted with a lid stuck on it) — unless the other region of the pair covers most of it
-# (the pot under its lid explains little, and is where it was).
+# lifted with a lid stuck on it; the pot knocked over, the lid down where it stood) — whatever
+# covers the rest of it: the likelihood scores only what was in sight.
 LOST_LIKELIHOOD = 0.05
 SEEN_SHARE = 0.5
 HIDDEN_SHARE = 0.5
@@ -159,10 +159,10 @@ class Eye:
     def _unseen(self, region: str, view: ObjectView, partner: str) -> str | None:
         """Why the region cannot be judged in this frame against ``partner``, or None: out of
         view, or a tracked region lost — a planar one whose best pose explains almost nothing of
-        the frame, a cut one that no cut found and whose expected colours barely show where its
-        last region stands in (the egg pushed out of the pan) — unless the partner covers most
-        of it (the pot under its lid explains little, and is where it was; the egg under the
-        blade shows none of itself). Only the partner: where the egg was, the pan under it shows."""
+        what of it is in sight, or a cut one that no cut found and whose expected colours barely
+        show where its last region stands in (the egg pushed out of the pan), unless the partner
+        covers most of it (the egg under the blade shows none of itself). Only the partner:
+        where the egg was, the pan under it shows."""
         if not view.mask.any():
             return f"{region} is not in view"
         if self.tracking is None:
@@ -170,11 +170,10 @@ class Eye:
         estimate = self._track_estimate(region)
         stand_in_share = self.tracking.stand_in_share(region)
         if estimate is not None and estimate.seen_share >= SEEN_SHARE and estimate.likelihood < LOST_LIKELIHOOD:
-            reason = f"{region}'s region is lost (it explains {estimate.likelihood:.2f} of the frame)"
-        elif stand_in_share is not None and stand_in_share < LOST_MATCH_SHARE:
-            reason = f"{region}'s region is lost (no cut found it; only {stand_in_share:.2f} of it shows its colours)"
-        else:
+            return f"{region}'s region is lost (it explains {estimate.likelihood:.2f} of the frame)"
+        if stand_in_share is None or stand_in_share >= LOST_MATCH_SHARE:
             return None
+        reason = f"{region}'s region is lost (no cut found it; only {stand_in_share:.2f} of it shows its colours)"
         hidden = self._hidden_by.get((region, partner))
         covered = 0.0 if hidden is None else np.count_nonzero(hidden & view.mask) / np.count_nonzero(view.mask)
         return None if covered >= HIDDEN_SHARE else reason

@@ -29,14 +29,19 @@ def window(array: np.ndarray, box: tuple[int, int, int, int], shift_yx: tuple[in
     return window
 
 
+def planes(image: np.ndarray) -> Planes:
+    """An HxWx3 image's colour planes, by one extraction each (a third faster than cv2.split)."""
+    return tuple(cv2.extractChannel(image, channel) for channel in range(3))
+
+
 def lit_planes(appearance: np.ndarray, gain: np.ndarray) -> Planes:
     """The template's colour planes under the scene's light: each channel times its gain,
     rounded and saturated (a table per plane: OpenCV's three-channel table is slower)."""
-    planes = tuple(cv2.split(appearance))
+    unlit = planes(appearance)
     if (np.abs(gain - 1.0) <= 1e-5).all():  # no change of light: the template as it is
-        return planes
+        return unlit
     tables = np.clip(np.rint(np.arange(256, dtype=np.float32)[None, :] * gain[:, None]), 0, 255).astype(np.uint8)
-    return tuple(cv2.LUT(plane, table) for plane, table in zip(planes, tables))
+    return tuple(cv2.LUT(plane, table) for plane, table in zip(unlit, tables))
 
 
 def distance(first: Planes, second: Planes) -> np.ndarray:

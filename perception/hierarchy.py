@@ -41,8 +41,8 @@ evidence:
    margin at its best shift. A template only its plain pixels could align may be two pixels
    off its print, and then each edge of a mark on the top sheet matches the print or paper of
    the sheet beneath it better than the top sheet's own template: votes for a side that does
-   not show. (Only mutual verdicts pay for the 25 shifted distances; a one-way verdict counts
-   the other side's unchecked votes against itself, which is the cautious way.)
+   not show. A side that falls leaves the verdict one-way but inconclusive: the first look
+   saw it. (Only mutual verdicts pay for the 25 shifted distances.)
 
 All colour distances are L1 over RGB in grey levels, as in the paper, saturated at 255: every
 threshold lies below that, so the saturation never changes a decision. Step 2 is
@@ -310,7 +310,7 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
     usable = _erode(overlap_crop, margin)
     lit_a = colour.lit_planes(colour.window(view_a.appearance, (y0, y1, x0, x1), fit_a.shift_yx), fit_a.gain)
     lit_b = colour.lit_planes(colour.window(view_b.appearance, (y0, y1, x0, x1), fit_b.shift_yx), fit_b.gain)
-    pixels = tuple(cv2.split(image[crop]))
+    pixels = colour.planes(image[crop])
     occluder = None if occluder_mask is None else occluder_mask[crop]
     palette = surroundings.palette(image, view_a.mask | view_b.mask, occluder_mask, params)
     distances = (colour.distance(pixels, lit_a), colour.distance(pixels, lit_b))
@@ -336,6 +336,8 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
         masks, count, (relation, conclusive) = classify_and_decide(
             (_shifted_distances(pixels, view_b.appearance, box, fit_b, margin),
              _shifted_distances(pixels, view_a.appearance, box, fit_a, margin)))
+        # Both sides seen at first, one at the second look: which is not known.
+        conclusive = conclusive and relation is Relation.MUTUAL
 
     labels = np.zeros(usable.shape, np.uint8)
     for label, mask in masks.items():

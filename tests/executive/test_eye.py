@@ -1,5 +1,6 @@
 """The executive's camera on scripted regions: a tracked region that lost its object makes the
-check say it cannot tell — unless the pair's other region covers it — and never a relation."""
+check say it cannot tell, never a relation — a cut one unless the pair's other region covers
+it, a planar one whatever covers it."""
 
 from types import SimpleNamespace
 
@@ -8,6 +9,7 @@ import numpy as np
 from executive.eye import LOST_MATCH_SHARE, Eye
 from executive.specs import DeltaSpec
 from perception.hierarchy import ObjectView, Relation
+from perception.tracker import TrackEstimate
 from tests.perception.synthetic import compose, flat_view, rectangle
 
 PAN = flat_view(rectangle(0, 120, 0, 160), np.array([40, 40, 45], np.uint8))
@@ -60,3 +62,45 @@ def test_a_region_the_checks_other_region_covers_is_judged_however_little_of_it_
     """The blade come down over the egg: none of the egg shows, and the blade is over it."""
     observation = check(compose(PAN, EGG, BLADE_OVER_EGG), BLADE_OVER_EGG, 0.0)
     assert observation.cannot_tell is None and observation.relation is Relation.ONE_WAY_UP
+
+
+POT = flat_view(rectangle(30, 90, 40, 110), np.array([190, 50, 40], np.uint8))
+LID_OVER_POT = flat_view(rectangle(25, 85, 35, 105), np.array([215, 215, 75], np.uint8))
+
+
+class KnockedPotTracking:
+    """A lid's region and a pot's planar one that no longer explains the frame where it shows
+    (``pot_likelihood``), its boundary in sight."""
+
+    def __init__(self, pot_likelihood: float) -> None:
+        self.views = {"lid": LID_OVER_POT, "pot": POT}
+        self.pot_likelihood = pot_likelihood
+
+    def step(self, image, hidden, robot_mask) -> None:
+        pass
+
+    def view(self, name: str) -> ObjectView:
+        return self.views[name]
+
+    def planar_estimate(self, name: str):
+        likelihood = self.pot_likelihood if name == "pot" else 1.0
+        return TrackEstimate(pose=np.eye(4), view=self.views[name], likelihood=likelihood, effective_particles=200.0)
+
+    def stand_in_share(self, name: str) -> float | None:
+        return None
+
+
+def check_lid(frame: np.ndarray, pot_likelihood: float):
+    world = SimpleNamespace(camera=None, image_rgb=lambda: frame, robot_mask=lambda: np.zeros(frame.shape[:2], bool))
+    eye = Eye(world, None, KnockedPotTracking(pot_likelihood), pairs=(("lid", "pot"),))  # type: ignore[arg-type]
+    eye.perceive()
+    return eye.check_pair("lid", "pot", DeltaSpec(), "lid vs pot")
+
+
+def test_a_planar_region_that_explains_nothing_where_it_shows_is_lost_though_the_other_covers_it():
+    """The lid came down where the pot was thought to be; the pot, knocked away, is not there:
+    the lid covers most of the pot's region, and the rest of it shows bare table."""
+    frame = compose(PAN, LID_OVER_POT)
+    observation = check_lid(frame, pot_likelihood=0.01)
+    assert observation.relation is None and observation.cannot_tell == "pot's region is lost (it explains 0.01 of the frame)"
+    assert check_lid(compose(PAN, POT, LID_OVER_POT), pot_likelihood=0.6).relation is Relation.ONE_WAY_UP
