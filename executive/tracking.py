@@ -164,7 +164,9 @@ class RegionTracking:
 
     def view(self, name: str) -> ObjectView:
         follower = self.followers[name]
-        return follower.view if isinstance(follower, DeformableRegion) else self.planar_estimate(name).view
+        if isinstance(follower, DeformableRegion):
+            return follower.view
+        return self._registered.get(name, follower.estimate).view
 
     def step(self, image: np.ndarray, hidden: dict[str, np.ndarray], robot_mask: np.ndarray | None = None) -> None:
         """Follow every region into ``image``; ``hidden``: where each was covered last frame;

@@ -358,7 +358,8 @@ def _classify(overlap: np.ndarray, usable: np.ndarray, distances: tuple[np.ndarr
               contrast: np.ndarray, tolerances: tuple[float, float], params: HierarchyParams,
               occluder: np.ndarray | None = None,
               surroundings: np.ndarray | None = None,
-              rivals: tuple[list[np.ndarray], list[np.ndarray]] | None = None) -> tuple[dict[PixelLabel, np.ndarray], int, int]:
+              rivals: tuple[list[np.ndarray], list[np.ndarray]] | None = None,
+              ) -> tuple[dict[PixelLabel, np.ndarray], int, int]:
     """Split the overlap into disjoint uint8 (0/255) masks, one per PixelLabel but OUTSIDE.
 
     distances: each pixel's L1 distance to the lit templates A and B; contrast: the templates'

@@ -28,6 +28,8 @@ _HAND = SkillParam("hand", "hand", "the hand that holds the object")
 _OBJECT = SkillParam("object", "object", "what the hand moves")
 _RETREAT = SkillParam("retreat_m", "vector", "how the hand withdraws after letting go (x, y, z) [m, world]",
                       (0.0, 0.0, 0.08))
+_RISE_FIRST = SkillParam("rise_first_m", "number",
+                         "how far the open hand rises straight up before it withdraws (clear of a knob) [m]", 0.0)
 
 
 def take_hold(world, hand: str, object_name: str, reach_above_m: float = 0.06) -> list:
@@ -46,20 +48,18 @@ def take_hold(world, hand: str, object_name: str, reach_above_m: float = 0.06) -
             Grasp(f"grip_{object_name}", arm, object_name, knowledge.grip_force_n.get(hand), period)]
 
 
-def let_go(world, hand: str, object_name: str, retreat_m=(0.0, 0.0, 0.08)) -> list:
-    """Open the hand and withdraw it by ``retreat_m`` (x, y, z) [m, world]: up first, then aside
-    where the hand would hide the object from the camera — the open fingers still stand about a
-    lid's knob, and going aside at once drags the lid, and the pot it sits in, along."""
+def let_go(world, hand: str, object_name: str, retreat_m=(0.0, 0.0, 0.08), rise_first_m: float = 0.0) -> list:
+    """Open the hand, rise ``rise_first_m`` [m] straight up (open fingers about a lid's knob
+    would drag the lid, and the pot it sits in, along a slanting path), then withdraw by
+    ``retreat_m`` (x, y, z) [m, world]: up, and aside where the hand would hide the object
+    from the camera."""
     arm = world.arms[hand]
     period = world.control_period_s
-    up = np.array([0.0, 0.0, float(retreat_m[2])])
-    aside = np.array([float(retreat_m[0]), float(retreat_m[1]), 0.0])
-    motions = [Release(f"release_{object_name}", arm)]
-    if up.any():
-        motions.append(slide("retreat", arm, up, max(0.5, 4.0 * abs(float(up[2]))), period))
-    if aside.any():
-        motions.append(slide("retreat_aside", arm, aside, max(0.5, 4.0 * float(np.linalg.norm(aside))), period))
-    return motions
+    motions: list = [Release(f"release_{object_name}", arm)]
+    if rise_first_m > 0.0:
+        motions.append(slide("rise", arm, np.array([0.0, 0.0, rise_first_m]), max(0.5, 4.0 * rise_first_m), period))
+    retreat = np.asarray(retreat_m, float)
+    return motions + [slide("retreat", arm, retreat, max(0.5, 4.0 * float(np.linalg.norm(retreat))), period)]
 
 
 def make_place_on(world, params: Mapping[str, Any], theta: np.ndarray | None):
@@ -81,7 +81,7 @@ def make_place_on(world, params: Mapping[str, Any], theta: np.ndarray | None):
                 held_waypoint(world, name, transform(rest), 0.8)]
     return SkillSequence(params["name"], take_hold(world, hand, name) + [
         CartesianPath(f"lower_{name}", arm, plan, period), Hold(f"settle_{name}", arm, 0.3, period)]
-        + let_go(world, hand, name, params["retreat_m"]))
+        + let_go(world, hand, name, params["retreat_m"], params["rise_first_m"]))
 
 
 def make_take_off(world, params: Mapping[str, Any], theta: np.ndarray | None):
@@ -99,7 +99,8 @@ def make_take_off(world, params: Mapping[str, Any], theta: np.ndarray | None):
                 held_waypoint(world, name, transform(aside + [0, 0, params["carry_height_m"]]), 1.0),
                 held_waypoint(world, name, transform(aside + [0, 0, params["rest_height_m"]]), 0.6)]
     return SkillSequence(params["name"], take_hold(world, hand, name) + [
-        CartesianPath(f"lift_{name}_aside", arm, plan, period)] + let_go(world, hand, name, params["retreat_m"]))
+        CartesianPath(f"lift_{name}_aside", arm, plan, period)]
+        + let_go(world, hand, name, params["retreat_m"], params["rise_first_m"]))
 
 
 def make_grip_harder(world, params: Mapping[str, Any], theta: np.ndarray | None):
@@ -118,7 +119,7 @@ SKILLS = (
                   SkillParam("rest_height_m", "number", "its frame's height above the place when it rests [m]"),
                   SkillParam("clearance_m", "number", "how high it is carried over things [m]", 0.06),
                   SkillParam("approach_m", "number", "how far above its rest it comes down from [m]", 0.05),
-                  _RETREAT),
+                  _RETREAT, _RISE_FIRST),
                  make_place_on),
     LibrarySkill("take_off", "lift the object off what it rests on and set it down at an aside place", "object",
                  ThetaSpec((2,), "standoff from the aside place along x and y", "m", -0.1, 0.1),
@@ -127,7 +128,7 @@ SKILLS = (
                   SkillParam("lift_s", "number", "how fast: the lift's duration [s]", 0.35),
                   SkillParam("carry_height_m", "number", "its height while carried [m]", 0.09),
                   SkillParam("rest_height_m", "number", "its frame's height above the place at rest [m]", 0.012),
-                  _RETREAT),
+                  _RETREAT, _RISE_FIRST),
                  make_take_off),
     LibrarySkill("grip_harder", "open the hand: its next grip, where the object was taken, squeezes harder",
                  "object", None,

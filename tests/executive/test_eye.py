@@ -102,5 +102,6 @@ def test_a_planar_region_that_explains_nothing_where_it_shows_is_lost_though_the
     the lid covers most of the pot's region, and the rest of it shows bare table."""
     frame = compose(PAN, LID_OVER_POT)
     observation = check_lid(frame, pot_likelihood=0.01)
-    assert observation.relation is None and observation.cannot_tell == "pot's region is lost (it explains 0.01 of the frame)"
+    assert observation.relation is None
+    assert observation.cannot_tell == "pot's region is lost (it explains 0.01 of the frame)"
     assert check_lid(compose(PAN, POT, LID_OVER_POT), pot_likelihood=0.6).relation is Relation.ONE_WAY_UP

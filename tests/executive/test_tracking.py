@@ -77,7 +77,8 @@ def test_a_region_whose_egg_was_taken_away_says_how_little_of_it_shows_its_colou
 
 # A camera 1 m above the table looking straight down: 200 px focal length, 5 mm a pixel on it.
 DOWN = PinholeCamera(fx_px=200.0, fy_px=200.0, cx_px=99.5, cy_px=79.5,
-                     transform_camera_to_world=np.array([[1.0, 0, 0, 0], [0, -1.0, 0, 0], [0, 0, -1.0, 1.0], [0, 0, 0, 1]]))
+                     transform_camera_to_world=np.array([[1.0, 0, 0, 0], [0, -1.0, 0, 0],
+                                                         [0, 0, -1.0, 1.0], [0, 0, 0, 1]]))
 MM_PER_PX = 5.0
 LID_RGB, TABLE_RGB = (217, 217, 77), (190, 170, 140)
 

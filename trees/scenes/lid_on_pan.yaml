@@ -38,7 +38,7 @@ regions:
   table: table
 skills:
   place_lid: {skill: place_on, hand: right, object: lid, onto: pot, rest_height_m: 0.078, approach_m: 0.052,
-              retreat_m: [0.0, -0.15, 0.15]}
+              rise_first_m: 0.04, retreat_m: [0.0, -0.15, 0.11]}   # clear of the knob, then out of the camera's way
   take_lid_off: {skill: take_off, hand: right, object: lid, to: aside}
   grip_harder: {skill: grip_harder, hand: right, object: lid}
 truths:                     # evaluation only: the simulator's state
