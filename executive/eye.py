@@ -11,7 +11,6 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 from pathlib import Path
 
-import cv2
 import numpy as np
 
 from executive.specs import DeltaSpec
@@ -35,16 +34,11 @@ TRACKING_HIERARCHY = replace(CHECK_HIERARCHY, palette_size=0)
 
 # A tracked region in sight whose best pose explains less than this of the frame is lost, not
 # followed (the lid left on the pot while the hand thought to hold it moved away; the pot
-# lifted with a lid stuck on it; the pot knocked over, the lid down where it stood) ...
+# lifted with a lid stuck on it; the pot knocked over, the lid down where it stood) — whatever
+# covers the rest of it: the likelihood scores only what was in sight.
 LOST_LIKELIHOOD = 0.05
 SEEN_SHARE = 0.5
 HIDDEN_SHARE = 0.5
-# ... unless, where it is in sight — the pair's other region and the robot's links aside, which
-# the tracker's likelihood does score — at least LOST_MATCH_SHARE of at least this many pixels
-# show its expected colour within this L1 (a render's shading and sigma-8 noise stay within ~50).
-IN_SIGHT_MIN_PX = 30
-IN_SIGHT_TOLERANCE = 90
-SHIELD_KERNEL = np.ones((7, 7), np.uint8)  # perception.tracker's shield_margin_px of 3, each way
 # A region cut anew each frame (the egg) whose cut failed is lost when less than this share of its
 # stand-in shows the colour it is expected to show where it lies: in sight the egg shows 0.8-0.96
 # of them (serve_egg), a cookie tipped onto a plate 0.44-0.49 (its cut kept all the same), a last
@@ -54,16 +48,6 @@ LOST_MATCH_SHARE = 0.5
 # centre is good to a fraction of a pixel (its whole boundary averages), a graph cut's to about one.
 RENDERED_CENTRE_PX = 0.25
 CUT_CENTRE_PX = 1.0
-
-
-def _colour_share(frame: np.ndarray, view: ObjectView, in_sight: np.ndarray) -> float | None:
-    """The share of the ``in_sight`` pixels whose colour lies within IN_SIGHT_TOLERANCE of the
-    region's expected one there; None when fewer than IN_SIGHT_MIN_PX are in sight."""
-    count = np.count_nonzero(in_sight)
-    if count < IN_SIGHT_MIN_PX:
-        return None
-    difference = np.abs(frame[in_sight].astype(np.int16) - view.appearance[in_sight])
-    return float(np.count_nonzero(difference.sum(axis=1) <= IN_SIGHT_TOLERANCE)) / count
 
 
 def _horizontal_plane(z_m: float) -> Plane:
@@ -151,14 +135,13 @@ class Eye:
         saved picture — or why the camera cannot tell."""
         frame = self.perceive()
         view_a, view_b = self.view(region_a), self.view(region_b)
-        # The robot's own links vote for neither region: a white hand is not a white envelope.
-        robot = self._robot if self._robot is not None else self.world.robot_mask()
-        unseen = self._unseen(frame, robot, region_a, view_a, region_b) \
-            or self._unseen(frame, robot, region_b, view_b, region_a)
+        unseen = self._unseen(region_a, view_a, region_b) or self._unseen(region_b, view_b, region_a)
         if unseen:
             return Observation(None, None, np.zeros(len(delta.components)), None,
                                self._save(frame, None, None, None, f"{label}: cannot tell, {unseen}"),
                                cannot_tell=unseen)
+        # The robot's own links vote for neither region: a white hand is not a white envelope.
+        robot = self._robot if self._robot is not None else self.world.robot_mask()
         result = estimate_hierarchy(frame, view_a, view_b, self.params, occluder_mask=robot)
         if not result.conclusive:
             reason = (f"the votes do not decide ({result.votes_a_px} px for {region_a}, {result.votes_b_px} px "
@@ -173,37 +156,27 @@ class Eye:
         return Observation(result.relation, result, delta_m, delta_norm,
                            self._save(frame, view_a, view_b, result, title), delta_bound_m=bound)
 
-    def _unseen(self, frame: np.ndarray, robot: np.ndarray, region: str, view: ObjectView,
-                partner: str) -> str | None:
+    def _unseen(self, region: str, view: ObjectView, partner: str) -> str | None:
         """Why the region cannot be judged in this frame against ``partner``, or None: out of
         view, or a tracked region lost — a planar one whose best pose explains almost nothing of
-        the frame, unless where it is in sight (neither the partner nor the robot over it) it
-        shows its colours (a lid 3 cm off on the pot, the fingers beside it over the pot's
-        rim: the pot is where it was; knocked over, its region shows the table); or a cut one
-        that no cut found and whose expected colours barely show where its last region stands
-        in (the egg pushed out of the pan), unless the partner covers most of it (the egg under
-        the blade shows none of itself). Only the partner: where the egg was, the pan shows."""
+        what of it is in sight, or a cut one that no cut found and whose expected colours barely
+        show where its last region stands in (the egg pushed out of the pan), unless the partner
+        covers most of it (the egg under the blade shows none of itself). Only the partner:
+        where the egg was, the pan under it shows."""
         if not view.mask.any():
             return f"{region} is not in view"
         if self.tracking is None:
             return None
         estimate = self._track_estimate(region)
-        hidden = self._hidden_by.get((region, partner))
-        if estimate is not None and estimate.seen_share >= SEEN_SHARE and estimate.likelihood < LOST_LIKELIHOOD:
-            in_sight = view.mask & ~robot
-            if hidden is not None:  # grown as the tracker shields it: the estimate leaves edges unlabelled
-                in_sight &= cv2.dilate(hidden.view(np.uint8), SHIELD_KERNEL) == 0
-            share = _colour_share(frame, view, in_sight)
-            if share is not None and share >= LOST_MATCH_SHARE:
-                return None
-            return f"{region}'s region is lost (it explains {estimate.likelihood:.2f} of the frame)"
         stand_in_share = self.tracking.stand_in_share(region)
+        if estimate is not None and estimate.seen_share >= SEEN_SHARE and estimate.likelihood < LOST_LIKELIHOOD:
+            return f"{region}'s region is lost (it explains {estimate.likelihood:.2f} of the frame)"
         if stand_in_share is None or stand_in_share >= LOST_MATCH_SHARE:
             return None
+        reason = f"{region}'s region is lost (no cut found it; only {stand_in_share:.2f} of it shows its colours)"
+        hidden = self._hidden_by.get((region, partner))
         covered = 0.0 if hidden is None else np.count_nonzero(hidden & view.mask) / np.count_nonzero(view.mask)
-        if covered >= HIDDEN_SHARE:
-            return None
-        return f"{region}'s region is lost (no cut found it; only {stand_in_share:.2f} of it shows its colours)"
+        return None if covered >= HIDDEN_SHARE else reason
 
     def _track_estimate(self, region: str):
         """The particle filter's estimate of a tracked planar region, else None."""

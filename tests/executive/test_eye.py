@@ -90,9 +90,8 @@ class KnockedPotTracking:
         return None
 
 
-def check_lid(frame: np.ndarray, pot_likelihood: float, robot: np.ndarray | None = None):
-    robot = np.zeros(frame.shape[:2], bool) if robot is None else robot
-    world = SimpleNamespace(camera=None, image_rgb=lambda: frame, robot_mask=lambda: robot)
+def check_lid(frame: np.ndarray, pot_likelihood: float):
+    world = SimpleNamespace(camera=None, image_rgb=lambda: frame, robot_mask=lambda: np.zeros(frame.shape[:2], bool))
     eye = Eye(world, None, KnockedPotTracking(pot_likelihood), pairs=(("lid", "pot"),))  # type: ignore[arg-type]
     eye.perceive()
     return eye.check_pair("lid", "pot", DeltaSpec(), "lid vs pot")
@@ -106,13 +105,3 @@ def test_a_planar_region_that_explains_nothing_where_it_shows_is_lost_though_the
     assert observation.relation is None
     assert observation.cannot_tell == "pot's region is lost (it explains 0.01 of the frame)"
     assert check_lid(compose(PAN, POT, LID_OVER_POT), pot_likelihood=0.6).relation is Relation.ONE_WAY_UP
-
-
-def test_a_planar_region_that_shows_its_colours_where_in_sight_is_judged_however_little_it_explains():
-    """The pot is where it was; the lid over most of it, the fingers over part of the rest
-    (which the tracker's likelihood scores): what is in sight shows the pot's red."""
-    fingers = rectangle(85, 90, 40, 110) | rectangle(50, 90, 105, 110)
-    frame = compose(PAN, POT, LID_OVER_POT)
-    frame[fingers] = (235, 235, 235)
-    observation = check_lid(frame, pot_likelihood=0.01, robot=fingers)
-    assert observation.cannot_tell is None and observation.relation is Relation.ONE_WAY_UP
