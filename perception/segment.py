@@ -85,6 +85,10 @@ def segment_deformable(image: np.ndarray, prior_mask: np.ndarray,
         labels[excluded[top:bottom, left:right]] = cv2.GC_BGD
     if not np.any(labels == cv2.GC_BGD):  # the crop met the image's edge all round
         labels[[0, -1], :] = cv2.GC_BGD
+    if not np.any((labels == cv2.GC_FGD) | (labels == cv2.GC_PR_FGD)):
+        # Nothing of the prior is left to model the object by (the robot over all of it):
+        # grabCut would fail; no pixel is the object's.
+        return np.zeros(prior_mask.shape, bool)
     background, foreground = np.zeros((1, 65), np.float64), np.zeros((1, 65), np.float64)
     crop = np.ascontiguousarray(image[top:bottom, left:right, ::-1])  # grabCut models BGR or RGB alike
     cv2.grabCut(crop, labels, None, background, foreground, params.iterations,  # type: ignore[call-overload]

@@ -72,6 +72,17 @@ def test_empty_prior_is_refused():
         segment_deformable(np.zeros((20, 20, 3), np.uint8), np.zeros((20, 20), bool))
 
 
+def test_a_prior_the_robot_covers_wholly_cuts_nothing_instead_of_failing():
+    """grabCut raises with no foreground sample (serve_egg seed 2: the arm over the egg's last
+    region); the cut is empty, and the region's follower keeps its last region."""
+    image = synthetic_egg((60, 60), hand=False)
+    prior = np.zeros((120, 160), bool)
+    prior[50:70, 50:70] = True
+    robot = np.zeros((120, 160), bool)
+    robot[40:80, 40:80] = True
+    assert not segment_deformable(image, prior, excluded=robot).any()
+
+
 def synthetic_egg(centre_uv, hand: bool) -> np.ndarray:
     rows, cols = np.mgrid[0:120, 0:160]
     image = np.full((120, 160, 3), (40, 40, 45), np.uint8)  # the pan
