@@ -402,8 +402,10 @@ def _classify(overlap: np.ndarray, usable: np.ndarray, distances: tuple[np.ndarr
     raw_a = matched & sharp & matched_a & (near_difference >= near_margin)
     raw_b = matched & sharp & matched_b & (near_difference <= -near_margin)
     if rivals is not None:
-        raw_a &= _stands_against_shifts(pool, distance_a, rivals[0], params.patch_px, near_margin)
-        raw_b &= _stands_against_shifts(pool, distance_b, rivals[1], params.patch_px, near_margin)
+        raw_a &= _stands_against_shifts(pool, _pool_sum(pool, distance_a, params.patch_px), rivals[0],
+                                        params.patch_px, near_margin)
+        raw_b &= _stands_against_shifts(pool, _pool_sum(pool, distance_b, params.patch_px), rivals[1],
+                                        params.patch_px, near_margin)
     # The wide patches, only where the near ones leave something: most pairs need none.
     soft = np.zeros_like(sharp)
     if (~sharp & (usable > 0)).any() or (matched & ~(raw_a | raw_b)).any():
@@ -417,8 +419,8 @@ def _classify(overlap: np.ndarray, usable: np.ndarray, distances: tuple[np.ndarr
         wide_votes_a = undecided & (wide_a <= tolerance_a * wide_count) & (wide_difference >= wide_margin)
         wide_votes_b = undecided & (wide_b <= tolerance_b * wide_count) & (wide_difference <= -wide_margin)
         if rivals is not None:
-            wide_votes_a &= _stands_against_shifts(pool, distance_a, rivals[0], params.wide_patch_px, wide_margin)
-            wide_votes_b &= _stands_against_shifts(pool, distance_b, rivals[1], params.wide_patch_px, wide_margin)
+            wide_votes_a &= _stands_against_shifts(pool, wide_a, rivals[0], params.wide_patch_px, wide_margin)
+            wide_votes_b &= _stands_against_shifts(pool, wide_b, rivals[1], params.wide_patch_px, wide_margin)
         raw_a |= wide_votes_a
         raw_b |= wide_votes_b
     contrasted = _u8(sharp | soft)
@@ -448,14 +450,14 @@ def _shifted_distances(pixels: colour.Planes, appearance: np.ndarray, box: tuple
             for dy in range(-margin_px, margin_px + 1) for dx in range(-margin_px, margin_px + 1)]
 
 
-def _stands_against_shifts(pool: np.ndarray, own: np.ndarray, shifted: list[np.ndarray], patch_px: int,
+def _stands_against_shifts(pool: np.ndarray, own_sum: np.ndarray, shifted: list[np.ndarray], patch_px: int,
                            margin_sums: np.ndarray) -> np.ndarray:
-    """Where the rival's patch sum, at its best shift, exceeds the side's own by the margin
-    (``margin_sums``: the margin times each patch's count), bool."""
-    own_sum = _patch_sums(pool, (own,), patch_px)[1]
+    """Where the rival's patch sum over the pool, at its best shift, exceeds the side's own
+    (``own_sum``, _pool_sum of its distance) by the margin (``margin_sums``: the margin times
+    each patch's count), bool."""
     best = None
     for distance in shifted:
-        rival_sum = _patch_sums(pool, (distance,), patch_px)[1]
+        rival_sum = _pool_sum(pool, distance, patch_px)
         best = rival_sum if best is None else np.minimum(best, rival_sum)
     return best - own_sum >= margin_sums
 
@@ -547,9 +549,14 @@ def _patch_sums(pool: np.ndarray, images: tuple[np.ndarray, ...],
     """Over each pixel's patch_px² patch: how many of its pixels are in the ``pool`` (0/255), and
     each uint8 image's sum over them (float32 each, exact: integers far below 2^24) — so that
     their mean >= t is sum >= t x count."""
-    sums = [cv2.boxFilter(cv2.bitwise_and(image, pool), cv2.CV_32F, (patch_px, patch_px), normalize=False,
-                          borderType=cv2.BORDER_CONSTANT) for image in images]
-    return (_patch_count(pool, patch_px), *sums)
+    return (_patch_count(pool, patch_px), *(_pool_sum(pool, image, patch_px) for image in images))
+
+
+def _pool_sum(pool: np.ndarray, image: np.ndarray, patch_px: int) -> np.ndarray:
+    """Over each pixel's patch_px² patch, the uint8 image's sum over the pixels in the ``pool``
+    (0/255), float32 (exact: integers far below 2^24)."""
+    return cv2.boxFilter(cv2.bitwise_and(image, pool), cv2.CV_32F, (patch_px, patch_px), normalize=False,
+                         borderType=cv2.BORDER_CONSTANT)
 
 
 def _patch_difference_sums(pool: np.ndarray, distances: tuple[np.ndarray, np.ndarray],
