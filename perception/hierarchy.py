@@ -96,6 +96,9 @@ class ObjectView:
     appearance: np.ndarray
 
 
+# The near patch's sums are 16-bit integers: 255 x 11² < 2^15.
+PATCH_PX_MAX = 11
+
 @dataclass(frozen=True)
 class HierarchyParams:
     """Thresholds of the estimator. Distances are L1 over RGB in grey levels, saturated at 255.
@@ -107,10 +110,10 @@ class HierarchyParams:
                            own to measure one (a lid inside the pot's region). Default 90: sensor
                            noise of sigma 8 per channel stays below ~50.
     min_template_contrast: the two templates' mean distance over a pixel's patch must reach this
-                           for the patch to decide. Default 25.
+                           for the patch to decide (a whole number). Default 25.
     vote_margin:           the nearer template must be nearer, on the patch's mean, by at least
-                           this. Default 10 (a patch of 25 pixels of sigma-8 noise averages to
-                           within ~2).
+                           this (a whole number). Default 10 (a patch of 25 pixels of sigma-8
+                           noise averages to within ~2).
     coherence_px:          side of the square opening applied to each side's votes [px];
                            isolated noisy votes vanish, surfaces of contact stay. Default 3.
     min_overlap_px:        a usable overlap smaller than this is contact, not overlap: the pair
@@ -128,8 +131,8 @@ class HierarchyParams:
     gain_limits:           the light gain (image / template, per channel) is clipped to this
                            range: templates come from the same scene, whose light changes by
                            tens of percent, not by factors. Default (0.6, 1.6).
-    patch_px:              side of the patch a pixel's evidence is averaged over (odd, >= 3)
-                           [px]. Default 5.
+    patch_px:              side of the patch a pixel's evidence is averaged over (odd, 3 to
+                           PATCH_PX_MAX = 11) [px]. Default 5.
     wide_patch_px:         side of the patch where the templates differ little (odd, >=
                            patch_px) [px]. Default 15.
     min_wide_contrast:     the templates' mean distance over the wide patch must reach this.
@@ -185,6 +188,9 @@ class HierarchyParams:
             value = getattr(self, name)
             if value < 3 or value % 2 == 0:
                 raise ValueError(f"HierarchyParams.{name} must be an odd int of at least 3, got {value!r}")
+        if self.patch_px > PATCH_PX_MAX:
+            raise ValueError(f"HierarchyParams.patch_px must be at most {PATCH_PX_MAX} (its sums are 16-bit "
+                             f"integers), got {self.patch_px!r}")
         if self.wide_patch_px < self.patch_px:
             raise ValueError(f"HierarchyParams.wide_patch_px must be at least patch_px ({self.patch_px}), "
                              f"got {self.wide_patch_px}")
@@ -198,6 +204,11 @@ class HierarchyParams:
             value = getattr(self, name)
             if not 0.0 <= float(value) <= 255.0:
                 raise ValueError(f"HierarchyParams.{name} must be in [0, 255], got {value!r}")
+        for name in ("min_template_contrast", "vote_margin"):
+            value = getattr(self, name)
+            if not float(value).is_integer():
+                raise ValueError(f"HierarchyParams.{name} must be a whole number of grey levels (the near "
+                                 f"patch compares integer sums), got {value!r}")
         if self.match_tolerance + self.vote_margin > 255.0:
             raise ValueError(
                 "HierarchyParams.match_tolerance + vote_margin must be at most 255 (distances are "
@@ -379,66 +390,80 @@ def _classify(overlap: np.ndarray, usable: np.ndarray, distances: tuple[np.ndarr
     Also returns the votes for A and for B before the coherence opening [px].
     """
     tolerance_a, tolerance_b = tolerances
-    # Matched: the patch's median distance within tolerance (noise-proof), and the pixel's own
-    # within twice it (a pixel of a third body beside the sheet does not pass for its neighbours).
+    patch_px = params.patch_px
+    # Masks are OpenCV's 0/255 uint8 throughout. Matched: the patch's median distance within
+    # tolerance (noise-proof), and the pixel's own within twice it (a pixel of a third body
+    # beside the sheet does not pass for its neighbours).
     distance_a, distance_b = distances
-    matched_a = _mostly(_at_most(distance_a, tolerance_a), params.patch_px) & _at_most(distance_a, 2 * tolerance_a)
-    matched_b = _mostly(_at_most(distance_b, tolerance_b), params.patch_px) & _at_most(distance_b, 2 * tolerance_b)
-    matched = (matched_a | matched_b) & (usable > 0)
+    matched_a = cv2.bitwise_and(_mostly(_at_most(distance_a, tolerance_a), patch_px),
+                                _at_most(distance_a, 2 * tolerance_a))
+    matched_b = cv2.bitwise_and(_mostly(_at_most(distance_b, tolerance_b), patch_px),
+                                _at_most(distance_b, 2 * tolerance_b))
+    pool = cv2.bitwise_and(cv2.bitwise_or(matched_a, matched_b), usable)
     if occluder is not None:
-        matched &= ~occluder
+        pool = cv2.bitwise_and(pool, cv2.bitwise_not(_u8(occluder)))
     if surroundings is not None:
         # Saturated at 255, the sum compares the same: no distance exceeds 255.
         nearer = cv2.add(cv2.min(distance_a, distance_b), int(params.vote_margin))
-        matched &= ~_mostly(cv2.compare(surroundings, nearer, cv2.CMP_LE) > 0, params.patch_px)
-    pool = _u8(matched)
-    # Patch sums, and the thresholds times the count of summed pixels in each patch: the
-    # comparisons of patch means, without a division. The templates' contrast is theirs alone,
-    # summed over the usable pixels; the image's distances over the matched ones.
-    usable_count, near_contrast = _patch_sums(usable, (contrast,), params.patch_px)
-    sharp = near_contrast >= params.min_template_contrast * usable_count
-    near_count, near_difference = _patch_difference_sums(pool, distances, params.patch_px)
-    near_margin = params.vote_margin * near_count
-    raw_a = matched & sharp & matched_a & (near_difference >= near_margin)
-    raw_b = matched & sharp & matched_b & (near_difference <= -near_margin)
+        explained = _mostly(cv2.compare(surroundings, nearer, cv2.CMP_LE), patch_px)
+        pool = cv2.bitwise_and(pool, cv2.bitwise_not(explained))
+    # Patch sums against the thresholds times the count of summed pixels in each patch: the
+    # comparisons of patch means, without a division, in 16-bit integers (the thresholds are
+    # whole grey levels). The templates' contrast is theirs alone, summed over the usable
+    # pixels; the image's distances over the matched ones.
+    usable_count = _near_patch_count(usable, patch_px)
+    near_contrast = cv2.boxFilter(cv2.bitwise_and(contrast, usable), cv2.CV_16U, (patch_px, patch_px),
+                                  normalize=False, borderType=cv2.BORDER_CONSTANT)
+    sharp = cv2.compare(near_contrast, cv2.multiply(usable_count, int(params.min_template_contrast)),
+                        cv2.CMP_GE)
+    near_count = _near_patch_count(pool, patch_px)
+    near_difference = cv2.boxFilter(cv2.subtract(distance_b, distance_a, mask=pool, dtype=cv2.CV_16S), cv2.CV_16S,
+                                    (patch_px, patch_px), normalize=False, borderType=cv2.BORDER_CONSTANT)
+    decided = cv2.bitwise_and(pool, sharp)
+    near_margin = cv2.multiply(near_count, int(params.vote_margin), dtype=cv2.CV_16S)
+    raw_a = cv2.bitwise_and(cv2.bitwise_and(decided, matched_a),
+                            cv2.compare(near_difference, near_margin, cv2.CMP_GE))
+    raw_b = cv2.bitwise_and(cv2.bitwise_and(decided, matched_b),
+                            cv2.compare(near_difference, -near_margin, cv2.CMP_LE))
     if rivals is not None:
-        raw_a &= _stands_against_shifts(pool, _pool_sum(pool, distance_a, params.patch_px), rivals[0],
-                                        params.patch_px, near_margin)
-        raw_b &= _stands_against_shifts(pool, _pool_sum(pool, distance_b, params.patch_px), rivals[1],
-                                        params.patch_px, near_margin)
+        near_margin = near_margin.astype(np.float32)
+        raw_a = cv2.bitwise_and(raw_a, _u8(_stands_against_shifts(
+            pool, _pool_sum(pool, distance_a, patch_px), rivals[0], patch_px, near_margin)))
+        raw_b = cv2.bitwise_and(raw_b, _u8(_stands_against_shifts(
+            pool, _pool_sum(pool, distance_b, patch_px), rivals[1], patch_px, near_margin)))
     # The wide patches, only where the near ones leave something: most pairs need none.
-    soft = np.zeros_like(sharp)
-    if (~sharp & (usable > 0)).any() or (matched & ~(raw_a | raw_b)).any():
+    contrasted = sharp
+    voted = cv2.bitwise_or(raw_a, raw_b)
+    if cv2.countNonZero(cv2.bitwise_and(usable, cv2.bitwise_not(sharp))) or \
+            cv2.countNonZero(cv2.bitwise_and(pool, cv2.bitwise_not(voted))):
         wide_usable_count, wide_contrast = _patch_sums(usable, (contrast,), params.wide_patch_px)
         soft = wide_contrast >= params.min_wide_contrast * wide_usable_count
-    undecided = soft & matched & ~(raw_a | raw_b)
-    if undecided.any():
-        wide_count, wide_a, wide_b = _patch_sums(pool, distances, params.wide_patch_px)
-        wide_margin = (params.vote_margin * params.patch_px / params.wide_patch_px) * wide_count
-        wide_difference = wide_b - wide_a
-        wide_votes_a = undecided & (wide_a <= tolerance_a * wide_count) & (wide_difference >= wide_margin)
-        wide_votes_b = undecided & (wide_b <= tolerance_b * wide_count) & (wide_difference <= -wide_margin)
-        if rivals is not None:
-            wide_votes_a &= _stands_against_shifts(pool, wide_a, rivals[0], params.wide_patch_px, wide_margin)
-            wide_votes_b &= _stands_against_shifts(pool, wide_b, rivals[1], params.wide_patch_px, wide_margin)
-        raw_a |= wide_votes_a
-        raw_b |= wide_votes_b
-    contrasted = _u8(sharp | soft)
+        contrasted = cv2.bitwise_or(sharp, _u8(soft))
+        undecided = soft & (pool > 0) & (voted == 0)
+        if undecided.any():
+            wide_count, wide_a, wide_b = _patch_sums(pool, distances, params.wide_patch_px)
+            wide_margin = (params.vote_margin * params.patch_px / params.wide_patch_px) * wide_count
+            wide_difference = wide_b - wide_a
+            wide_votes_a = undecided & (wide_a <= tolerance_a * wide_count) & (wide_difference >= wide_margin)
+            wide_votes_b = undecided & (wide_b <= tolerance_b * wide_count) & (wide_difference <= -wide_margin)
+            if rivals is not None:
+                wide_votes_a &= _stands_against_shifts(pool, wide_a, rivals[0], params.wide_patch_px, wide_margin)
+                wide_votes_b &= _stands_against_shifts(pool, wide_b, rivals[1], params.wide_patch_px, wide_margin)
+            raw_a = cv2.bitwise_or(raw_a, _u8(wide_votes_a))
+            raw_b = cv2.bitwise_or(raw_b, _u8(wide_votes_b))
     candidate = cv2.bitwise_and(pool, contrasted)
-    raw_a_u8, raw_b_u8 = _u8(raw_a), _u8(raw_b)
-    votes_a = _open(raw_a_u8, params.coherence_px)
-    votes_b = _open(raw_b_u8, params.coherence_px)
+    votes_a = _open(raw_a, params.coherence_px)
+    votes_b = _open(raw_b, params.coherence_px)
     masks = {
         PixelLabel.BOUNDARY: cv2.bitwise_and(overlap, cv2.bitwise_not(usable)),
         PixelLabel.ALIKE: cv2.bitwise_and(usable, cv2.bitwise_not(contrasted)),
         PixelLabel.NEITHER: cv2.bitwise_and(cv2.bitwise_and(usable, contrasted), cv2.bitwise_not(pool)),
-        PixelLabel.AMBIGUOUS: cv2.bitwise_and(candidate, cv2.bitwise_not(cv2.bitwise_or(raw_a_u8, raw_b_u8))),
-        PixelLabel.INCOHERENT: cv2.bitwise_or(cv2.bitwise_xor(raw_a_u8, votes_a),
-                                              cv2.bitwise_xor(raw_b_u8, votes_b)),
+        PixelLabel.AMBIGUOUS: cv2.bitwise_and(candidate, cv2.bitwise_not(cv2.bitwise_or(raw_a, raw_b))),
+        PixelLabel.INCOHERENT: cv2.bitwise_or(cv2.bitwise_xor(raw_a, votes_a), cv2.bitwise_xor(raw_b, votes_b)),
         PixelLabel.VOTE_A: votes_a,
         PixelLabel.VOTE_B: votes_b,
     }
-    return masks, cv2.countNonZero(raw_a_u8), cv2.countNonZero(raw_b_u8)
+    return masks, cv2.countNonZero(raw_a), cv2.countNonZero(raw_b)
 
 
 def _shifted_distances(pixels: colour.Planes, appearance: np.ndarray, box: tuple[int, int, int, int],
@@ -462,18 +487,18 @@ def _stands_against_shifts(pool: np.ndarray, own_sum: np.ndarray, shifted: list[
     return best - own_sum >= margin_sums
 
 
-def _mostly(condition: np.ndarray, patch_px: int) -> np.ndarray:
-    """Where ``condition`` holds for most of the patch_px² patch: for a condition ``d <= t``,
-    where the patch's median of d is within t (bool)."""
-    count = cv2.boxFilter(condition.view(np.uint8), cv2.CV_16U, (patch_px, patch_px), normalize=False,
-                          borderType=cv2.BORDER_REPLICATE)
-    return count > (patch_px * patch_px) // 2
+def _mostly(mask_u8: np.ndarray, patch_px: int) -> np.ndarray:
+    """Where the 0/255 mask holds for most of the patch_px² patch (0/255): for a condition
+    ``d <= t``, where the patch's median of d is within t."""
+    sum_255 = cv2.boxFilter(mask_u8, cv2.CV_16U, (patch_px, patch_px), normalize=False,
+                            borderType=cv2.BORDER_REPLICATE)
+    return cv2.compare(sum_255, 255 * ((patch_px * patch_px) // 2), cv2.CMP_GT)  # type: ignore[call-overload]
 
 
 def _at_most(distance: np.ndarray, threshold: float) -> np.ndarray:
-    """distance <= threshold (bool) for a uint8 image: OpenCV's threshold, which compares integers
-    with the threshold's floor — the same test."""
-    return cv2.threshold(distance, threshold, 1, cv2.THRESH_BINARY_INV)[1].view(bool)
+    """distance <= threshold (0/255) for a uint8 image: OpenCV's threshold, which compares
+    integers with the threshold's floor — the same test."""
+    return cv2.threshold(distance, threshold, 255, cv2.THRESH_BINARY_INV)[1]
 
 
 def _u8(condition: np.ndarray) -> np.ndarray:
@@ -544,6 +569,12 @@ def _patch_count(pool: np.ndarray, patch_px: int) -> np.ndarray:
                          borderType=cv2.BORDER_CONSTANT)
 
 
+def _near_patch_count(pool: np.ndarray, patch_px: int) -> np.ndarray:
+    """_patch_count as uint16, for a patch of at most PATCH_PX_MAX a side."""
+    return cv2.boxFilter(cv2.bitwise_and(pool, 1), cv2.CV_16U, (patch_px, patch_px), normalize=False,  # type: ignore[call-overload]
+                         borderType=cv2.BORDER_CONSTANT)
+
+
 def _patch_sums(pool: np.ndarray, images: tuple[np.ndarray, ...],
                 patch_px: int) -> tuple[np.ndarray, ...]:
     """Over each pixel's patch_px² patch: how many of its pixels are in the ``pool`` (0/255), and
@@ -557,16 +588,6 @@ def _pool_sum(pool: np.ndarray, image: np.ndarray, patch_px: int) -> np.ndarray:
     (0/255), float32 (exact: integers far below 2^24)."""
     return cv2.boxFilter(cv2.bitwise_and(image, pool), cv2.CV_32F, (patch_px, patch_px), normalize=False,
                          borderType=cv2.BORDER_CONSTANT)
-
-
-def _patch_difference_sums(pool: np.ndarray, distances: tuple[np.ndarray, np.ndarray],
-                           patch_px: int) -> tuple[np.ndarray, np.ndarray]:
-    """Over each pixel's patch_px² patch: how many of its pixels are in the ``pool`` (0/255), and
-    the sum over them of distance B minus distance A (float32 each, exact)."""
-    distance_a, distance_b = distances
-    difference = cv2.subtract(distance_b, distance_a, mask=pool, dtype=cv2.CV_16S)
-    return _patch_count(pool, patch_px), cv2.boxFilter(difference, cv2.CV_32F, (patch_px, patch_px),
-                                                       normalize=False, borderType=cv2.BORDER_CONSTANT)
 
 
 def _check_inputs(image: np.ndarray, view_a: ObjectView, view_b: ObjectView) -> None:

@@ -32,9 +32,9 @@ def own_samples(view: ObjectView, other_mask: np.ndarray | None,
                 max_samples: int) -> tuple[np.ndarray, np.ndarray]:
     """Row and column indices of up to ``max_samples`` pixels only this object covers (all of its
     region when ``other_mask`` is None), on a grid."""
-    own_every_other = view.mask[::2, ::2]
-    if other_mask is not None:
-        own_every_other = own_every_other & ~other_mask[::2, ::2]
+    # mask > other is mask and not other, over the whole frame before the stride: a contiguous
+    # pass is faster than a strided one.
+    own_every_other = view.mask[::2, ::2] if other_mask is None else (view.mask > other_mask)[::2, ::2]
     stride = 2
     own = own_every_other
     while np.count_nonzero(own) > max_samples and stride < 64:

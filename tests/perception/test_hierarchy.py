@@ -364,6 +364,9 @@ def test_appearance_of_another_shape_names_the_view():
     ({"min_side_fraction": 1.5}, r"min_side_fraction must be in \[0, 1\]"),
     ({"patch_px": 4}, "patch_px must be an odd int of at least 3"),
     ({"wide_patch_px": 3}, "wide_patch_px must be at least patch_px"),
+    ({"patch_px": 13, "wide_patch_px": 15}, "patch_px must be at most 11"),
+    ({"vote_margin": 10.5}, "vote_margin must be a whole number of grey levels"),
+    ({"min_template_contrast": 24.9}, "min_template_contrast must be a whole number"),
     ({"surroundings_px": (8, 8)}, "surroundings_px must be"),
     ({"tolerance_factor": 0.0}, "tolerance_factor must be positive"),
 ])
