@@ -14,16 +14,22 @@ paper and on near shades, so this module keeps the idea and changes the rule to 
 evidence:
 
 1. Only the *usable* overlap votes: R_AB eroded by ``boundary_margin_px``, since a tracker's
-   region is off by a pixel or two at its edge, where the wrong object shows.
+   region is off by a pixel or two at its edge, where the wrong object shows. An overlap with
+   no usable pixel is contact (independent, the paper's "Independent or Contiguous"); one with
+   fewer than ``min_overlap_px`` is a real overlap too small to judge (inconclusive).
 2. Each template is brought onto the frame from the pixels only its object covers: a
    per-channel light gain (robust to a third object hiding most of them), the shift of up to
    ``boundary_margin_px`` that best aligns its texture there, and a tolerance — how far its own
-   pixels stay from it (``tolerance_factor`` times their median distance).
+   pixels stay from it (``tolerance_factor`` times their median distance). A template too
+   hidden to measure one borrows the other's, with a margin (``borrowed_tolerance``).
 3. A pixel's evidence is its patch's, not its own: the distances to the aligned templates are
    averaged over its ``patch_px``² patch, so print and texture count by their shape (a shifted
    mark matches nothing) and noise averages out. Where the two templates differ too little in
    that patch to decide (a light paper on a paper of a near shade), the average is taken over
-   the ``wide_patch_px``² patch, at a margin as much smaller as its noise is.
+   the ``wide_patch_px``² patch, at a margin as much smaller as its noise is. Where the templates
+   are flat there and the wide distances still do not decide, the wide patch's mean colour does
+   (``mean_colour_share``): the mean of |noise + shade| all but hides a shade of a few grey
+   levels a channel under sigma-8 noise; a mean colour averages the noise out.
 4. A pixel votes for X only if it looks like X (its patch's median distance within X's
    tolerance), the templates differ there (contrast >= ``min_template_contrast``, or
    ``min_wide_contrast`` over the wide patch), and X is nearer by ``vote_margin``. Pixels of a
@@ -35,7 +41,8 @@ evidence:
    ``min_side_votes_px`` pixels and ``min_side_fraction`` of all coherent votes. A one-way
    verdict (one side seen, the other not) is conclusive only if what could be the other side
    is less than a side needs: the pixels that matched both templates without deciding, as
-   coherent as votes, and the other side's votes before the opening (a thin strip of it).
+   coherent as votes, and the other side's votes before the opening (a thin strip of it: less
+   than ``other_side_share`` of a side's need, as the opening and the margin eat most of one).
 6. A mutual verdict is looked at again: each side's votes must also stand against the other
    template at every shift up to ``boundary_margin_px`` — the other's patch farther by the
    margin at its best shift. A template only its plain pixels could align may be two pixels
@@ -116,11 +123,13 @@ class HierarchyParams:
                            noise averages to within ~2).
     coherence_px:          side of the square opening applied to each side's votes [px];
                            isolated noisy votes vanish, surfaces of contact stay. Default 3.
-    min_overlap_px:        a usable overlap smaller than this is contact, not overlap: the pair
-                           is independent (the paper's "Independent or Contiguous") [px].
-                           Default 20.
+    min_overlap_px:        a usable overlap smaller than this is too small to judge: the
+                           verdict is inconclusive (with no usable pixel at all, it is contact:
+                           independent, the paper's "Independent or Contiguous") [px]. Default 20.
     min_side_votes_px:     coherent votes one side needs to count as evidence [px]. Default 15.
     min_side_fraction:     ... and the share of all coherent votes it needs. Default 0.03.
+    other_side_share:      a one-way verdict is inconclusive when the other side's votes before
+                           the opening reach this share of what a side needs. Default 0.7.
     min_gain_samples:      pixels an object must show of its own to measure its gain, shift and
                            tolerance. Default 30.
     max_gain_samples:      at most this many pixels per object are read for them. Default 400.
@@ -140,6 +149,10 @@ class HierarchyParams:
     tolerance_factor:      a template's tolerance is this times the median distance of its own
                            pixels that its gain explains. Default 1.5.
     min_match_tolerance:   ... and at least this. Default 30.
+    borrowed_tolerance:    a template its own pixels measure no tolerance for is matched up to
+                           this times the other's measured one (0: match_tolerance stands).
+                           Default 1.5: at match_tolerance a pale grey bar 53 grey levels from a
+                           hidden pale sheet passed for it.
     shift_gain:            a template is shifted only if that lowers its own pixels' mean
                            distance by at least this: flat regions do not say. Default 0.5.
     surroundings_px:       the ring, (first, last) pixels beyond both regions, whose colours are
@@ -150,6 +163,13 @@ class HierarchyParams:
     palette_tolerance:     a ring colour stands for the ring's samples this near it. Default 40.
     palette_share:         ... and must stand for at least this share of them. Default 0.02.
     palette_samples:       at most this many ring pixels are read for it. Default 160.
+    mean_colour_share:     where the templates are flat over the near patch and the wide
+                           patch's distances do not decide, the image's mean colour over the
+                           wide patch votes for X when it is nearer X's mean colour than the
+                           other's by this share of the two means' distance, and within this
+                           share of it from X's (0: no such votes). Default 0.5.
+    mean_colour_floor:     ... and nearer by at least this (noise and light errors) [grey
+                           levels]. Default 4.
     """
 
     boundary_margin_px: int = 2
@@ -176,6 +196,10 @@ class HierarchyParams:
     palette_tolerance: float = 40.0
     palette_share: float = 0.02
     palette_samples: int = 160
+    other_side_share: float = 0.7
+    borrowed_tolerance: float = 1.5
+    mean_colour_share: float = 0.5
+    mean_colour_floor: float = 4.0
 
     def __post_init__(self) -> None:
         for name in ("boundary_margin_px", "coherence_px", "min_overlap_px", "min_side_votes_px",
@@ -213,9 +237,14 @@ class HierarchyParams:
             raise ValueError(
                 "HierarchyParams.match_tolerance + vote_margin must be at most 255 (distances are "
                 f"saturated there), got {self.match_tolerance} + {self.vote_margin}")
-        if not 0.0 <= self.min_side_fraction <= 1.0:
-            raise ValueError(
-                f"HierarchyParams.min_side_fraction must be in [0, 1], got {self.min_side_fraction!r}")
+        for name in ("min_side_fraction", "other_side_share", "mean_colour_share"):
+            value = getattr(self, name)
+            if not 0.0 <= value <= 1.0:
+                raise ValueError(f"HierarchyParams.{name} must be in [0, 1], got {value!r}")
+        for name in ("borrowed_tolerance", "mean_colour_floor"):
+            value = getattr(self, name)
+            if not value >= 0.0:
+                raise ValueError(f"HierarchyParams.{name} must be non-negative, got {value!r}")
         if not self.tolerance_factor > 0.0:
             raise ValueError(f"HierarchyParams.tolerance_factor must be positive, got {self.tolerance_factor!r}")
         low, high = self.gain_limits
@@ -316,6 +345,8 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
     gain_a, gain_b = template_fit.light_gains(image, ((view_a, own_a), (view_b, own_b)), params)
     fit_a = template_fit.fit_template(image, view_a, own_a, gain_a, params)
     fit_b = template_fit.fit_template(image, view_b, own_b, gain_b, params)
+    fit_a, fit_b = (template_fit.borrow_tolerance(fit_a, fit_b, params),
+                    template_fit.borrow_tolerance(fit_b, fit_a, params))
 
     overlap_crop = cv2.compare(overlap[crop].view(np.uint8), 0, cv2.CMP_GT)  # type: ignore[call-overload]
     usable = _erode(overlap_crop, margin)
@@ -331,7 +362,7 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
     def classify_and_decide(rivals=None):
         masks, raw_a_px, raw_b_px = _classify(overlap_crop, usable, distances, contrast,
                                               (fit_a.tolerance, fit_b.tolerance), params, occluder,
-                                              palette_distance, rivals)
+                                              palette_distance, rivals, (pixels, lit_a, lit_b))
         count = {label: cv2.countNonZero(mask) for label, mask in masks.items()}
         # Undecided pixels in a patch a side's vote could fill: what a one-way verdict cannot rule out.
         undecided_px = cv2.countNonZero(_open(masks[PixelLabel.AMBIGUOUS], params.coherence_px))
@@ -370,6 +401,7 @@ def _classify(overlap: np.ndarray, usable: np.ndarray, distances: tuple[np.ndarr
               occluder: np.ndarray | None = None,
               surroundings: np.ndarray | None = None,
               rivals: tuple[list[np.ndarray], list[np.ndarray]] | None = None,
+              planes: tuple[colour.Planes, colour.Planes, colour.Planes] | None = None,
               ) -> tuple[dict[PixelLabel, np.ndarray], int, int]:
     """Split the overlap into disjoint uint8 (0/255) masks, one per PixelLabel but OUTSIDE.
 
@@ -380,12 +412,14 @@ def _classify(overlap: np.ndarray, usable: np.ndarray, distances: tuple[np.ndarr
     well as the nearer template (within vote_margin) matches neither — a third body reaching
     over the pair looks like itself beyond it too; rivals: for A's votes B's distances, for B's
     A's, at each shift up to the margin, or None — a side votes only where, at every one of
-    those shifts, the other template's patch is farther by the margin too.
+    those shifts, the other template's patch is farther by the margin too; planes: the frame's
+    and the lit templates' colour planes, for mean colours (None: none are compared).
 
     A pixel's evidence is the mean over the matched pixels of its patch_px² patch; where that
     does not decide (the templates differ too little there: a light paper on a paper of a near
     shade), the mean over its wide_patch_px² patch, at a margin as much smaller as the noise of
-    a wider mean is.
+    a wider mean is; where the templates are flat over the near patch and that does not decide
+    either, the wide patch's mean colour (_mean_colour_votes).
 
     Also returns the votes for A and for B before the coherence opening [px].
     """
@@ -449,6 +483,11 @@ def _classify(overlap: np.ndarray, usable: np.ndarray, distances: tuple[np.ndarr
             if rivals is not None:
                 wide_votes_a &= _stands_against_shifts(pool, wide_a, rivals[0], params.wide_patch_px, wide_margin)
                 wide_votes_b &= _stands_against_shifts(pool, wide_b, rivals[1], params.wide_patch_px, wide_margin)
+            if planes is not None and params.mean_colour_share > 0.0:
+                flat = undecided & (sharp == 0) & ~(wide_votes_a | wide_votes_b)
+                mean_a, mean_b = _mean_colour_votes(pool, planes, wide_count, params)
+                wide_votes_a |= flat & mean_a
+                wide_votes_b |= flat & mean_b
             raw_a = cv2.bitwise_or(raw_a, _u8(wide_votes_a))
             raw_b = cv2.bitwise_or(raw_b, _u8(wide_votes_b))
     candidate = cv2.bitwise_and(pool, contrasted)
@@ -464,6 +503,35 @@ def _classify(overlap: np.ndarray, usable: np.ndarray, distances: tuple[np.ndarr
         PixelLabel.VOTE_B: votes_b,
     }
     return masks, cv2.countNonZero(raw_a), cv2.countNonZero(raw_b)
+
+
+def _mean_colour_votes(pool: np.ndarray, planes: tuple[colour.Planes, colour.Planes, colour.Planes],
+                       count: np.ndarray, params: HierarchyParams) -> tuple[np.ndarray, np.ndarray]:
+    """Where the frame's mean colour over the pool pixels of each wide_patch_px² patch votes for
+    A, and for B (bool each): with m_I, m_A, m_B the mean colours and d the L1 distance,
+    d(m_I, m_B) - d(m_I, m_A) >= max(share x d(m_A, m_B), floor) and d(m_I, m_A) <= share x
+    d(m_A, m_B) (for B, the same swapped) — compared as sums over the ``count`` pixels of each
+    patch, float32 (exact: integers far below 2^24)."""
+    pixels, lit_a, lit_b = planes
+    residual_a = _summed_colour_distance(pool, pixels, lit_a, params.wide_patch_px)
+    residual_b = _summed_colour_distance(pool, pixels, lit_b, params.wide_patch_px)
+    apart = _summed_colour_distance(pool, lit_a, lit_b, params.wide_patch_px)
+    share = params.mean_colour_share
+    needed = np.maximum(share * apart, params.mean_colour_floor * count)
+    return ((residual_b - residual_a >= needed) & (residual_a <= share * apart),
+            (residual_a - residual_b >= needed) & (residual_b <= share * apart))
+
+
+def _summed_colour_distance(pool: np.ndarray, first: colour.Planes, second: colour.Planes,
+                            patch_px: int) -> np.ndarray:
+    """Over each patch_px² patch, the L1 norm of the per-channel sums of first - second over the
+    pool's pixels: count times the L1 distance of the two mean colours (float32)."""
+    total = np.zeros(pool.shape, np.float32)
+    for one, other in zip(first, second):
+        signed = cv2.subtract(one, other, mask=pool, dtype=cv2.CV_16S)
+        total += np.abs(cv2.boxFilter(signed, cv2.CV_32F, (patch_px, patch_px), normalize=False,
+                                      borderType=cv2.BORDER_CONSTANT))
+    return total
 
 
 def _shifted_distances(pixels: colour.Planes, appearance: np.ndarray, box: tuple[int, int, int, int],
@@ -512,20 +580,23 @@ def _decide(usable_px: int, votes_a: int, votes_b: int, raw_a: int, raw_b: int, 
 
     undecided_px: ambiguous pixels that survive the coherence opening. A one-way verdict says
     the other side does not show; it is inconclusive when as many pixels as a side needs could
-    be that side: coherent pixels matching both templates, or the other side's own votes before
-    the opening (a strip too thin to survive it: a file's lip seen from afar)."""
-    if usable_px < params.min_overlap_px:
+    be that side: coherent pixels matching both templates, or other_side_share of it in the
+    other side's own votes before the opening (a strip too thin to survive it: a file's lip seen
+    from afar). An overlap with usable pixels, but fewer than min_overlap_px, is inconclusive."""
+    if usable_px == 0:  # contact: the regions meet within the margin
         return Relation.INDEPENDENT, True
     total = votes_a + votes_b
     needed = max(params.min_side_votes_px, params.min_side_fraction * total)
     a_seen, b_seen = votes_a >= needed, votes_b >= needed
-    if a_seen and b_seen:
-        return Relation.MUTUAL, True
-    if a_seen:
-        return Relation.ONE_WAY_UP, undecided_px < needed and raw_b < needed
-    if b_seen:
-        return Relation.ONE_WAY_DOWN, undecided_px < needed and raw_a < needed
-    # Too little coherent evidence: fall back on the plain majority of every vote cast.
+    other_needed = params.other_side_share * needed
+    if usable_px >= params.min_overlap_px:
+        if a_seen and b_seen:
+            return Relation.MUTUAL, True
+        if a_seen:
+            return Relation.ONE_WAY_UP, undecided_px < needed and raw_b < other_needed
+        if b_seen:
+            return Relation.ONE_WAY_DOWN, undecided_px < needed and raw_a < other_needed
+    # Too small an overlap, or too little coherent evidence: the plain majority of every vote cast.
     if raw_a == raw_b == 0:
         return Relation.INDEPENDENT, False
     return (Relation.ONE_WAY_UP if raw_a >= raw_b else Relation.ONE_WAY_DOWN), False

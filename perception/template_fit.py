@@ -21,11 +21,13 @@ if TYPE_CHECKING:  # the estimator's types; it imports this module
 class TemplateFit:
     """How one template is brought onto the frame: shifted by ``shift_yx`` [px] (the template's
     pixel (y + dy, x + dx) is compared with the frame's (y, x)), lit by ``gain`` (per channel),
-    and matched up to ``tolerance`` (the patch-mean L1 distance its own pixels stay within)."""
+    and matched up to ``tolerance`` (the patch-mean L1 distance its own pixels stay within;
+    ``tolerance_measured`` False when too few of them did, and a default stands)."""
 
     shift_yx: tuple[int, int]
     gain: np.ndarray
     tolerance: float
+    tolerance_measured: bool = True
 
 
 def own_samples(view: ObjectView, other_mask: np.ndarray | None,
@@ -107,7 +109,7 @@ def fit_template(image: np.ndarray, view: ObjectView, own: tuple[np.ndarray, np.
     median residual there, at least ``min_match_tolerance``. With fewer than ``min_gain_samples``
     such pixels (an object inside the other's region), the shift is fitted over its whole region
     (the other object shows over part of it, which no shift explains) and the tolerance is
-    ``match_tolerance``.
+    ``match_tolerance``, not measured (borrow_tolerance may replace it).
     """
     ys, xs = own
     alone = ys.size >= params.min_gain_samples
@@ -136,6 +138,17 @@ def fit_template(image: np.ndarray, view: ObjectView, own: tuple[np.ndarray, np.
     best_residual = residuals[best]
     inliers = best_residual[best_residual <= params.gain_inlier_tolerance]
     if not alone or inliers.size < params.min_gain_samples:
-        return TemplateFit(best_shift, gain, params.match_tolerance)
+        return TemplateFit(best_shift, gain, params.match_tolerance, tolerance_measured=False)
     tolerance = max(params.min_match_tolerance, params.tolerance_factor * float(colour.median(inliers)))
     return TemplateFit(best_shift, gain, tolerance)
+
+
+def borrow_tolerance(fit: TemplateFit, other: TemplateFit, params: HierarchyParams) -> TemplateFit:
+    """``fit`` matched up to ``borrowed_tolerance`` times the other template's tolerance when its
+    own pixels could not measure one and the other's could: the same camera and light (a margin
+    for what differs between the two: print, rendering), where match_tolerance would let a pale
+    third body pass for a hidden sheet. Otherwise ``fit`` as it is."""
+    if fit.tolerance_measured or not other.tolerance_measured or params.borrowed_tolerance <= 0.0:
+        return fit
+    tolerance = max(params.min_match_tolerance, params.borrowed_tolerance * other.tolerance)
+    return TemplateFit(fit.shift_yx, fit.gain, tolerance, tolerance_measured=False)

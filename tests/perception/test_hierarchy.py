@@ -85,8 +85,17 @@ def test_every_overlap_pixel_is_either_a_vote_or_ignored_with_a_reason():
 def test_contact_along_an_edge_within_the_margin_is_independent():
     touching = flat_view(rectangle(20, 80, 98, 150), GREEN_RGB)  # 2 px of overlap
     result = estimate_hierarchy(compose(RED_SHEET, touching), RED_SHEET, touching)
-    assert result.overlap_px > 0
-    assert result.relation is Relation.INDEPENDENT
+    assert result.overlap_px > 0 and result.usable_px == 0
+    assert result.relation is Relation.INDEPENDENT and result.conclusive
+
+
+def test_an_overlap_too_small_to_judge_is_not_called_independent():
+    """An 8x8 corner of overlap: wider than both margins, 16 usable pixels — a real overlap (A
+    shows over it), too small for a side's votes. Once "contact": independent, conclusive."""
+    corner = flat_view(rectangle(72, 130, 92, 150), GREEN_RGB)
+    result = estimate_hierarchy(compose(corner, RED_SHEET), RED_SHEET, corner)
+    assert 0 < result.usable_px < HierarchyParams().min_overlap_px
+    assert not result.conclusive
 
 
 @pytest.mark.parametrize("seed", range(5))
@@ -208,6 +217,19 @@ def test_a_strip_of_the_hidden_side_too_thin_to_be_coherent_leaves_one_way_incon
     assert estimate_hierarchy(compose(GREEN_SHEET, RED_SHEET), RED_SHEET, GREEN_SHEET).conclusive
 
 
+def test_fewer_thin_votes_than_a_side_needs_still_leave_one_way_unsure():
+    """Green shows in a strip two usable rows deep and 26 columns long: 22 votes before the
+    opening, fewer than the 27 a side needs here (3 % of A's votes) but more than
+    other_side_share of them."""
+    image = compose(GREEN_SHEET, RED_SHEET)
+    image[50:54, 60:86] = GREEN_RGB
+    result = estimate_hierarchy(image, RED_SHEET, GREEN_SHEET)
+    assert result.relation is Relation.ONE_WAY_UP and result.votes_b_px == 0
+    assert result.ignored_px["incoherent"] < HierarchyParams().min_side_fraction * result.votes_a_px
+    assert not result.conclusive
+    assert estimate_hierarchy(image, RED_SHEET, GREEN_SHEET, HierarchyParams(other_side_share=1.0)).conclusive
+
+
 def test_a_coherent_patch_matching_both_templates_leaves_one_way_inconclusive():
     """Two near shades; a 20x30 patch halfway between them could be the hidden sheet (its
     middle, where even the wide patch sees nothing else)."""
@@ -248,6 +270,20 @@ def test_print_misregistered_beside_the_hidden_sheets_print_does_not_make_mutual
                                 template(mask_b, paper_b, box((8, 28), (12, 38))))
     assert result.relation is Relation.ONE_WAY_UP and not result.conclusive
     assert result.votes_b_px == 0
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_near_shades_a_mean_distance_cannot_tell_apart_are_told_by_their_mean_colour(seed):
+    """Papers 14 grey levels apart, 4-5 a channel, under sigma-8 noise: a 15x15 patch's mean L1
+    distance differs by ~3 between them (below its margin, 3.3), its mean colour by 14."""
+    paper_a = flat_view(RED_SHEET.mask, np.array([200, 180, 210], np.uint8))
+    paper_b = flat_view(GREEN_SHEET.mask, np.array([205, 176, 215], np.uint8))
+    image = with_noise(compose(paper_b, paper_a), np.random.default_rng(seed), 8.0)
+    result = estimate_hierarchy(image, paper_a, paper_b)
+    assert result.relation is Relation.ONE_WAY_UP and result.conclusive
+    assert result.votes_a_px >= 0.95 * result.usable_px
+    by_distances = estimate_hierarchy(image, paper_a, paper_b, HierarchyParams(mean_colour_share=0.0))
+    assert by_distances.votes_a_px <= 0.8 * result.usable_px
 
 
 def test_templates_exactly_min_wide_contrast_apart_decide_over_the_whole_overlap():
@@ -313,7 +349,7 @@ def test_third_body_like_a_sheet_but_reaching_beyond_the_pair_does_not_vote():
     assert estimate_hierarchy(image, paper_a, paper_b, without_surroundings).relation is Relation.MUTUAL
 
 
-def test_tolerance_is_measured_on_the_objects_own_pixels_and_defaults_without_them():
+def test_tolerance_is_measured_on_the_objects_own_pixels_and_borrowed_without_them():
     image = with_noise(compose(GREEN_SHEET, RED_SHEET), np.random.default_rng(7), 8.0)
     result = estimate_hierarchy(image, RED_SHEET, GREEN_SHEET)
     params = HierarchyParams()
@@ -321,8 +357,25 @@ def test_tolerance_is_measured_on_the_objects_own_pixels_and_defaults_without_th
     inside = flat_view(rectangle(60, 75, 70, 90), RED_RGB)  # wholly inside B's region: no own pixels
     image = with_noise(compose(GREEN_SHEET, inside), np.random.default_rng(7), 8.0)
     result = estimate_hierarchy(image, inside, GREEN_SHEET)
-    assert result.tolerance_a == params.match_tolerance
+    assert result.tolerance_a == pytest.approx(params.borrowed_tolerance * result.tolerance_b)
     assert result.relation is Relation.ONE_WAY_UP
+    unborrowed = estimate_hierarchy(image, inside, GREEN_SHEET, HierarchyParams(borrowed_tolerance=0.0))
+    assert unborrowed.tolerance_a == params.match_tolerance
+
+
+def test_a_pale_bar_over_a_hidden_sheet_does_not_pass_for_it():
+    """B lies on A, A's own pixels too few to measure its tolerance; a pale grey bar, 53 grey
+    levels from A's pale blue and ending at the pair's edge (no colour around the pair explains
+    it), lies across the overlap. Within match_tolerance it voted for A: "mutual"."""
+    pale_a = flat_view(rectangle(40, 80, 50, 104), np.array([171, 195, 227], np.uint8))
+    blue_b = flat_view(rectangle(36, 84, 30, 102), np.array([4, 114, 210], np.uint8))
+    image = compose(pale_a, blue_b)
+    image[36:84, 60:72] = (194, 194, 198)
+    image = with_noise(image, np.random.default_rng(8), 8.0)
+    result = estimate_hierarchy(image, pale_a, blue_b)
+    assert result.relation is Relation.ONE_WAY_DOWN and result.votes_a_px == 0
+    unborrowed = estimate_hierarchy(image, pale_a, blue_b, HierarchyParams(borrowed_tolerance=0.0))
+    assert unborrowed.relation is Relation.MUTUAL
 
 
 # --- bad input -------------------------------------------------------------------------------
@@ -369,6 +422,8 @@ def test_appearance_of_another_shape_names_the_view():
     ({"min_template_contrast": 24.9}, "min_template_contrast must be a whole number"),
     ({"surroundings_px": (8, 8)}, "surroundings_px must be"),
     ({"tolerance_factor": 0.0}, "tolerance_factor must be positive"),
+    ({"other_side_share": 1.2}, r"other_side_share must be in \[0, 1\]"),
+    ({"borrowed_tolerance": -1.0}, "borrowed_tolerance must be non-negative"),
 ])
 def test_invalid_params_are_refused_with_the_name(change, message):
     with pytest.raises(ValueError, match=message):
