@@ -28,8 +28,12 @@ PERCEPTION_PERIOD_S = 0.2  # tracked regions are updated from a frame this often
 CHECK_HIERARCHY = HierarchyParams(boundary_margin_px=1)
 # What a pair hides of each other, for the tracker: without the third-body test, whose ring of
 # surroundings takes in the robot's hand (a check masks it; the tracker follows what it holds),
-# and a pale soap beside a pale hand would be "hidden" wherever it shows.
-TRACKING_HIERARCHY = replace(CHECK_HIERARCHY, palette_size=0)
+# and a pale soap beside a pale hand would be "hidden" wherever it shows; and without a borrowed
+# tolerance: it matches less of a template too hidden to measure its own (a printed notebook
+# inside the plain tray's region), and what matches neither is "hidden" for the tracker — with
+# it, notebook_back_on_tray's seed 505 lost the notebook and failed; without it, the run is the
+# one before tolerances were borrowed, tick for tick.
+TRACKING_HIERARCHY = replace(CHECK_HIERARCHY, palette_size=0, borrowed_tolerance=0.0)
 
 
 # A tracked region in sight whose best pose explains less than this of the frame is lost, not

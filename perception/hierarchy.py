@@ -49,7 +49,8 @@ evidence:
    off its print, and then each edge of a mark on the top sheet matches the print or paper of
    the sheet beneath it better than the top sheet's own template: votes for a side that does
    not show. A side that falls leaves the verdict one-way but inconclusive: the first look
-   saw it. (Only mutual verdicts pay for the 25 shifted distances.)
+   saw it. (Only mutual verdicts pay for the 25 shifted distances; mean-colour votes, cast
+   where the templates are flat, have no print to be shifted off.)
 
 All colour distances are L1 over RGB in grey levels, as in the paper, saturated at 255: every
 threshold lies below that, so the saturation never changes a decision. Step 2 is
