@@ -446,12 +446,11 @@ def _classify(overlap: np.ndarray, usable: np.ndarray, distances: tuple[np.ndarr
     # comparisons of patch means, without a division, in 16-bit integers (the thresholds are
     # whole grey levels). The templates' contrast is theirs alone, summed over the usable
     # pixels; the image's distances over the matched ones.
-    usable_count = _near_patch_count(usable, patch_px)
-    near_contrast = cv2.boxFilter(cv2.bitwise_and(contrast, usable), cv2.CV_16U, (patch_px, patch_px),
-                                  normalize=False, borderType=cv2.BORDER_CONSTANT)
+    usable_count = _patch_count(usable, patch_px, cv2.CV_16U)
+    near_contrast = _pool_sum(usable, contrast, patch_px, cv2.CV_16U)
     sharp = cv2.compare(near_contrast, cv2.multiply(usable_count, int(params.min_template_contrast)),
                         cv2.CMP_GE)
-    near_count = _near_patch_count(pool, patch_px)
+    near_count = _patch_count(pool, patch_px, cv2.CV_16U)
     near_difference = cv2.boxFilter(cv2.subtract(distance_b, distance_a, mask=pool, dtype=cv2.CV_16S), cv2.CV_16S,
                                     (patch_px, patch_px), normalize=False, borderType=cv2.BORDER_CONSTANT)
     decided = cv2.bitwise_and(pool, sharp)
@@ -635,15 +634,10 @@ def _open(mask_u8: np.ndarray, side_px: int) -> np.ndarray:
     return cv2.morphologyEx(mask_u8, cv2.MORPH_OPEN, _square(side_px))
 
 
-def _patch_count(pool: np.ndarray, patch_px: int) -> np.ndarray:
-    """How many pixels of each pixel's patch_px² patch are in the ``pool`` (0/255), float32."""
-    return cv2.boxFilter(cv2.bitwise_and(pool, 1), cv2.CV_32F, (patch_px, patch_px), normalize=False,  # type: ignore[call-overload]
-                         borderType=cv2.BORDER_CONSTANT)
-
-
-def _near_patch_count(pool: np.ndarray, patch_px: int) -> np.ndarray:
-    """_patch_count as uint16, for a patch of at most PATCH_PX_MAX a side."""
-    return cv2.boxFilter(cv2.bitwise_and(pool, 1), cv2.CV_16U, (patch_px, patch_px), normalize=False,  # type: ignore[call-overload]
+def _patch_count(pool: np.ndarray, patch_px: int, depth: int = cv2.CV_32F) -> np.ndarray:
+    """How many pixels of each pixel's patch_px² patch are in the ``pool`` (0/255), float32 (or
+    ``depth``: cv2.CV_16U for a patch of at most PATCH_PX_MAX a side)."""
+    return cv2.boxFilter(cv2.bitwise_and(pool, 1), depth, (patch_px, patch_px), normalize=False,  # type: ignore[call-overload]
                          borderType=cv2.BORDER_CONSTANT)
 
 
@@ -655,10 +649,11 @@ def _patch_sums(pool: np.ndarray, images: tuple[np.ndarray, ...],
     return (_patch_count(pool, patch_px), *(_pool_sum(pool, image, patch_px) for image in images))
 
 
-def _pool_sum(pool: np.ndarray, image: np.ndarray, patch_px: int) -> np.ndarray:
+def _pool_sum(pool: np.ndarray, image: np.ndarray, patch_px: int, depth: int = cv2.CV_32F) -> np.ndarray:
     """Over each pixel's patch_px² patch, the uint8 image's sum over the pixels in the ``pool``
-    (0/255), float32 (exact: integers far below 2^24)."""
-    return cv2.boxFilter(cv2.bitwise_and(image, pool), cv2.CV_32F, (patch_px, patch_px), normalize=False,
+    (0/255), float32 (exact: integers far below 2^24; or ``depth``: cv2.CV_16U for a patch of at
+    most PATCH_PX_MAX a side)."""
+    return cv2.boxFilter(cv2.bitwise_and(image, pool), depth, (patch_px, patch_px), normalize=False,
                          borderType=cv2.BORDER_CONSTANT)
 
 

@@ -6,7 +6,7 @@ estimator's step 2 (perception.hierarchy); distances are L1 over RGB in grey lev
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -150,5 +150,4 @@ def borrow_tolerance(fit: TemplateFit, other: TemplateFit, params: HierarchyPara
     third body pass for a hidden sheet. Otherwise ``fit`` as it is."""
     if fit.tolerance_measured or not other.tolerance_measured or params.borrowed_tolerance <= 0.0:
         return fit
-    tolerance = max(params.min_match_tolerance, params.borrowed_tolerance * other.tolerance)
-    return TemplateFit(fit.shift_yx, fit.gain, tolerance, tolerance_measured=False)
+    return replace(fit, tolerance=max(params.min_match_tolerance, params.borrowed_tolerance * other.tolerance))
