@@ -6,6 +6,7 @@ estimator's step 2 (perception.hierarchy); distances are L1 over RGB in grey lev
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
@@ -78,7 +79,7 @@ def light_gains(image: np.ndarray, views: tuple[tuple[ObjectView, tuple[np.ndarr
     picks = colour.evenly_spaced(len(seen), params.gain_candidates)
     candidates = np.vstack([np.ones(3), seen[picks] / expected[picks]])
     candidates = np.clip(candidates, *params.gain_limits)
-    residual = colour.l1(seen[None] - candidates[:, None] * expected[None])
+    residual = _residuals_under(candidates, seen, expected)
     inliers = np.count_nonzero(residual <= params.gain_inlier_tolerance, axis=1)
     best = candidates[int(np.argmax(inliers))]
     # The candidate is one noisy pixel's ratio (a few percent off); the light is the median ratio
@@ -96,6 +97,17 @@ def light_gains(image: np.ndarray, views: tuple[tuple[ObjectView, tuple[np.ndarr
             ratio = colour.median(object_seen[matches] / object_expected[matches])
             gains.append(np.clip(ratio, *params.gain_limits))
     return gains[0], gains[1]
+
+
+def _residuals_under(gains: np.ndarray, seen: np.ndarray, expected: np.ndarray) -> np.ndarray:
+    """The L1 residual |seen - gain * expected| of N pixels (seen, expected: Nx3) under each of K
+    gains (Kx3), KxN: summed channel by channel over contiguous rows, a third of the time of
+    the KxNx3 array's."""
+    seen_by_channel, expected_by_channel = np.ascontiguousarray(seen.T), np.ascontiguousarray(expected.T)
+    total = np.zeros((len(gains), len(seen)), np.result_type(gains, seen))
+    for channel in range(3):
+        total += np.abs(seen_by_channel[channel][None] - gains[:, channel, None] * expected_by_channel[channel][None])
+    return total
 
 
 def fit_template(image: np.ndarray, view: ObjectView, own: tuple[np.ndarray, np.ndarray], gain: np.ndarray,
@@ -119,19 +131,16 @@ def fit_template(image: np.ndarray, view: ObjectView, own: tuple[np.ndarray, np.
     seen = image[ys, xs].astype(np.float32)
     truncation = 2.0 * params.gain_inlier_tolerance
     margin = params.boundary_margin_px
-    # Nearest zero first (a stable sort keeps row-major order among equals); built in Python:
-    # numpy's meshgrid and argsort cost more than the residuals on 25 shifts.
-    shifts = np.array(sorted(((dy, dx) for dy in range(-margin, margin + 1) for dx in range(-margin, margin + 1)),
-                             key=lambda shift: abs(shift[0]) + abs(shift[1])))
+    shifts = shifts_nearest_first(margin)
     rows = np.clip(ys[None] + shifts[:, :1], 0, height - 1)
     cols = np.clip(xs[None] + shifts[:, 1:], 0, width - 1)
     # One gather from the flattened template: twice as fast as indexing it by rows and columns.
     expected = np.take(view.appearance.reshape(-1, 3), rows * width + cols, axis=0).astype(np.float32)
     residuals = colour.l1(seen[None] - gain * expected)
-    costs = np.minimum(residuals, truncation).mean(axis=1)
+    costs = np.minimum(residuals, truncation).mean(axis=1).tolist()
     # Shifts nearest zero come first; a farther one must be better by shift_gain to be taken.
     best = 0
-    for index in range(1, len(shifts)):
+    for index in range(1, len(costs)):
         if costs[index] < costs[best] - params.shift_gain:
             best = index
     best_shift = (int(shifts[best, 0]), int(shifts[best, 1]))
@@ -141,6 +150,18 @@ def fit_template(image: np.ndarray, view: ObjectView, own: tuple[np.ndarray, np.
         return TemplateFit(best_shift, gain, params.match_tolerance, tolerance_measured=False)
     tolerance = max(params.min_match_tolerance, params.tolerance_factor * float(colour.median(inliers)))
     return TemplateFit(best_shift, gain, tolerance)
+
+
+@functools.cache
+def shifts_nearest_first(margin_px: int) -> np.ndarray:
+    """The (2m+1)² shifts (dy, dx) up to ``margin_px`` each way, nearest zero first by |dy| + |dx|
+    (a stable sort keeps row-major order among equals), as a read-only (2m+1)²x2 int array:
+    computed once per margin, as the same few are asked for at every estimate."""
+    shifts = np.array(sorted(((dy, dx) for dy in range(-margin_px, margin_px + 1)
+                              for dx in range(-margin_px, margin_px + 1)),
+                             key=lambda shift: abs(shift[0]) + abs(shift[1])))
+    shifts.flags.writeable = False
+    return shifts
 
 
 def borrow_tolerance(fit: TemplateFit, other: TemplateFit, params: HierarchyParams) -> TemplateFit:
