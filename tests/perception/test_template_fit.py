@@ -2,6 +2,7 @@
 and the shift and tolerance its template is matched at."""
 
 import numpy as np
+import pytest
 
 from perception import template_fit
 from perception.hierarchy import HierarchyParams
@@ -44,3 +45,11 @@ def test_a_template_off_by_a_pixel_is_shifted_back_and_its_tolerance_measured():
     fit = template_fit.fit_template(image, template, own, np.ones(3), params)
     assert fit.shift_yx == (0, -1)
     assert params.min_match_tolerance <= fit.tolerance < params.match_tolerance
+
+
+def test_shifts_come_nearest_zero_first_in_row_major_order_among_equals_and_cannot_be_changed():
+    shifts = template_fit.shifts_nearest_first(1)
+    assert shifts.tolist() == [[0, 0], [-1, 0], [0, -1], [0, 1], [1, 0], [-1, -1], [-1, 1], [1, -1], [1, 1]]
+    assert len(template_fit.shifts_nearest_first(2)) == 25
+    with pytest.raises(ValueError):
+        shifts[0, 0] = 5  # shared by every estimate: read-only
