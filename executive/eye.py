@@ -24,8 +24,11 @@ _AXES = {"x": 0, "y": 1}
 PERCEPTION_PERIOD_S = 0.2  # tracked regions are updated from a frame this often
 # Regions are trusted to a pixel, rendered or tracked (tracked ones are ~1 px off the rendered
 # ones, bench/tracking.py): at the default 2 px the thin strip where an egg just rests on the
-# blade's edge is all margin and votes nothing.
-CHECK_HIERARCHY = HierarchyParams(boundary_margin_px=1)
+# blade's edge is all margin and votes nothing. But not a mutual verdict on a strip along a
+# region's edge: at one end a tracked region can be several pixels off (sleeve_over_card seed
+# 715: the sleeve's mouth 4 px past the real one; the card beside it, 3 px of it inside the
+# sleeve's region, passed for the card over the sleeve — "inside", a false success).
+CHECK_HIERARCHY = HierarchyParams(boundary_margin_px=1, mutual_depth_px=4)
 # What a pair hides of each other, for the tracker: without the third-body test, whose ring of
 # surroundings takes in the robot's hand (a check masks it; the tracker follows what it holds),
 # and a pale soap beside a pale hand would be "hidden" wherever it shows; and without a borrowed
@@ -33,7 +36,7 @@ CHECK_HIERARCHY = HierarchyParams(boundary_margin_px=1)
 # inside the plain tray's region), and what matches neither is "hidden" for the tracker — with
 # it, notebook_back_on_tray's seed 505 lost the notebook and failed; without it, the run is the
 # one before tolerances were borrowed, tick for tick.
-TRACKING_HIERARCHY = replace(CHECK_HIERARCHY, palette_size=0, borrowed_tolerance=0.0)
+TRACKING_HIERARCHY = replace(CHECK_HIERARCHY, palette_size=0, borrowed_tolerance=0.0, mutual_depth_px=0)
 
 
 # A tracked region in sight whose best pose explains less than this of the frame is lost, not

@@ -171,6 +171,12 @@ class HierarchyParams:
                            share of it from X's (0: no such votes). Default 0.5.
     mean_colour_floor:     ... and nearer by at least this (noise and light errors) [grey
                            levels]. Default 4.
+    mutual_depth_px:       a mutual verdict is conclusive only if each side shows, in as many
+                           votes as a side needs, deeper than this inside the other's region
+                           [px]. Default 0 (any depth: regions off by at most the margin); a
+                           tracked region can be off by more at one end — a sleeve's mouth 4 px
+                           past the real one laid a strip of the card under it along its edge,
+                           seen "over" it (executive.eye's checks ask for 4).
     """
 
     boundary_margin_px: int = 2
@@ -201,11 +207,12 @@ class HierarchyParams:
     borrowed_tolerance: float = 1.5
     mean_colour_share: float = 0.5
     mean_colour_floor: float = 4.0
+    mutual_depth_px: int = 0
 
     def __post_init__(self) -> None:
         for name in ("boundary_margin_px", "coherence_px", "min_overlap_px", "min_side_votes_px",
                      "min_gain_samples", "max_gain_samples", "gain_candidates", "patch_px",
-                     "wide_patch_px", "palette_size", "palette_samples"):
+                     "wide_patch_px", "palette_size", "palette_samples", "mutual_depth_px"):
             value = getattr(self, name)
             if not isinstance(value, (int, np.integer)) or value < 0:
                 raise ValueError(f"HierarchyParams.{name} must be a non-negative int, got {value!r}")
@@ -381,6 +388,12 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
              _shifted_distances(pixels, view_a.appearance, box, fit_a, margin)))
         # Both sides seen at first, one at the second look: which is not known.
         conclusive = conclusive and relation is Relation.MUTUAL
+        if relation is Relation.MUTUAL and conclusive and params.mutual_depth_px > 0:
+            # Each side must also show beyond a misplaced edge of the other's region.
+            needed = _side_needs(count[PixelLabel.VOTE_A] + count[PixelLabel.VOTE_B], params)
+            conclusive = min(_votes_deep_inside(masks[PixelLabel.VOTE_A], view_b.mask, box, params.mutual_depth_px),
+                             _votes_deep_inside(masks[PixelLabel.VOTE_B], view_a.mask, box, params.mutual_depth_px)) \
+                >= needed
 
     labels = np.zeros(usable.shape, np.uint8)
     for label, mask in masks.items():  # disjoint masks
@@ -587,8 +600,7 @@ def _decide(usable_px: int, votes_a: int, votes_b: int, raw_a: int, raw_b: int, 
     from afar). An overlap with usable pixels, but fewer than min_overlap_px, is inconclusive."""
     if usable_px == 0:  # contact: the regions meet within the margin
         return Relation.INDEPENDENT, True
-    total = votes_a + votes_b
-    needed = max(params.min_side_votes_px, params.min_side_fraction * total)
+    needed = _side_needs(votes_a + votes_b, params)
     a_seen, b_seen = votes_a >= needed, votes_b >= needed
     other_needed = params.other_side_share * needed
     if usable_px >= params.min_overlap_px:
@@ -602,6 +614,26 @@ def _decide(usable_px: int, votes_a: int, votes_b: int, raw_a: int, raw_b: int, 
     if raw_a == raw_b == 0:
         return Relation.INDEPENDENT, False
     return (Relation.ONE_WAY_UP if raw_a >= raw_b else Relation.ONE_WAY_DOWN), False
+
+
+def _side_needs(total_votes_px: int, params: HierarchyParams) -> float:
+    """The coherent votes a side needs to count as seen: min_side_votes_px, and min_side_fraction
+    of all coherent votes [px]."""
+    return max(params.min_side_votes_px, params.min_side_fraction * total_votes_px)
+
+
+def _votes_deep_inside(votes: np.ndarray, other_mask: np.ndarray, box: tuple[int, int, int, int],
+                       depth_px: int) -> int:
+    """How many of the votes (0/255, over the box (y0, y1, x0, x1) of the frame) lie farther than
+    depth_px inside the other region's mask (HxW bool): its erosion by a (2d+1) square, taken
+    over the box grown by d so that only the region's own edges count (the frame's edge is one)."""
+    y0, y1, x0, x1 = box
+    height, width = other_mask.shape
+    top, bottom = max(y0 - depth_px, 0), min(y1 + depth_px, height)
+    left, right = max(x0 - depth_px, 0), min(x1 + depth_px, width)
+    grown = cv2.compare(other_mask[top:bottom, left:right].view(np.uint8), 0, cv2.CMP_GT)  # type: ignore[call-overload]
+    deep = _erode(grown, depth_px)[y0 - top:y1 - top, x0 - left:x1 - left]
+    return cv2.countNonZero(cv2.bitwise_and(votes, deep))
 
 
 def _rgb(gain: np.ndarray) -> tuple[float, float, float]:

@@ -56,6 +56,27 @@ def test_file_half_inside_folder_is_mutual():
     assert result.votes_a_px > 0 and result.votes_b_px > 0
 
 
+def test_a_strip_along_a_region_too_big_at_one_end_does_not_make_mutual_conclusive():
+    """A green sleeve wholly over a red card, its region 4 px too long at its left end (a tracked
+    region off at the far end): trusted to 1 px, the card's 3 px beside the sleeve, inside the
+    sleeve's region, pass for the card over it. Asking each side to show deeper than 4 px inside
+    the other's region, the verdict is not conclusive; a file over a folder's lip 15 px deep
+    still is."""
+    card = flat_view(rectangle(30, 90, 20, 90), RED_RGB)
+    sleeve = flat_view(rectangle(20, 100, 60, 150), GREEN_RGB)
+    sleeve_region = flat_view(rectangle(20, 100, 56, 150), GREEN_RGB)
+    image = compose(card, sleeve)
+    trusting = HierarchyParams(boundary_margin_px=1)
+    strict = dataclasses.replace(trusting, mutual_depth_px=4)
+    fooled = estimate_hierarchy(image, sleeve_region, card, trusting)
+    assert fooled.relation is Relation.MUTUAL and fooled.conclusive
+    assert not estimate_hierarchy(image, sleeve_region, card, strict).conclusive
+    assert estimate_hierarchy(image, sleeve, card, strict).relation is Relation.ONE_WAY_UP
+    folder_image, file_a, folder_b = file_in_folder()
+    inside = estimate_hierarchy(folder_image, file_a, folder_b, strict)
+    assert inside.relation is Relation.MUTUAL and inside.conclusive
+
+
 def test_hidden_masks_say_which_part_of_each_region_the_other_covers():
     image, file_a, folder_b = file_in_folder()
     hidden_a, hidden_b = estimate_hierarchy(image, file_a, folder_b).hidden_masks(image.shape[:2])
@@ -423,6 +444,7 @@ def test_appearance_of_another_shape_names_the_view():
     ({"surroundings_px": (8, 8)}, "surroundings_px must be"),
     ({"tolerance_factor": 0.0}, "tolerance_factor must be positive"),
     ({"other_side_share": 1.2}, r"other_side_share must be in \[0, 1\]"),
+    ({"mutual_depth_px": -1}, "mutual_depth_px must be a non-negative int"),
     ({"borrowed_tolerance": -1.0}, "borrowed_tolerance must be non-negative"),
 ])
 def test_invalid_params_are_refused_with_the_name(change, message):
