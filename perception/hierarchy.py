@@ -50,7 +50,9 @@ evidence:
    the sheet beneath it better than the top sheet's own template: votes for a side that does
    not show. A side that falls leaves the verdict one-way but inconclusive: the first look
    saw it. (Only mutual verdicts pay for the 25 shifted distances; mean-colour votes, cast
-   where the templates are flat, have no print to be shifted off.)
+   where the templates are flat, have no print to be shifted off.) With ``mutual_depth_px``,
+   each side must also show deeper than that inside the other's region, or the verdict is not
+   conclusive: a region too big at one end lays a strip of what lies beside it along its edge.
 
 All colour distances are L1 over RGB in grey levels, as in the paper, saturated at 255: every
 threshold lies below that, so the saturation never changes a decision. Step 2 is
