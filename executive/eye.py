@@ -27,8 +27,9 @@ PERCEPTION_PERIOD_S = 0.2  # tracked regions are updated from a frame this often
 # blade's edge is all margin and votes nothing. But not a mutual verdict on a strip along a
 # region's edge: at one end a tracked region can be several pixels off (sleeve_over_card seed
 # 715: the sleeve's mouth 4 px past the real one; the card beside it, 3 px of it inside the
-# sleeve's region, passed for the card over the sleeve — "inside", a false success).
-CHECK_HIERARCHY = HierarchyParams(boundary_margin_px=1, mutual_depth_px=4)
+# sleeve's region, passed for the card over the sleeve — "inside", a false success). 3 px, not
+# 4: card_into_envelope's card over the envelope's lip shows 5 px deep at 320x240.
+CHECK_HIERARCHY = HierarchyParams(boundary_margin_px=1, mutual_depth_px=3)
 # What a pair hides of each other, for the tracker: without the third-body test, whose ring of
 # surroundings takes in the robot's hand (a check masks it; the tracker follows what it holds),
 # and a pale soap beside a pale hand would be "hidden" wherever it shows; and without a borrowed

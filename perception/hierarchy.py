@@ -178,7 +178,7 @@ class HierarchyParams:
                            [px]. Default 0 (any depth: regions off by at most the margin); a
                            tracked region can be off by more at one end — a sleeve's mouth 4 px
                            past the real one laid a strip of the card under it along its edge,
-                           seen "over" it (executive.eye's checks ask for 4).
+                           seen "over" it (executive.eye's checks ask for 3).
     """
 
     boundary_margin_px: int = 2

@@ -58,16 +58,16 @@ def test_file_half_inside_folder_is_mutual():
 
 def test_a_strip_along_a_region_too_big_at_one_end_does_not_make_mutual_conclusive():
     """A green sleeve wholly over a red card, its region 4 px too long at its left end (a tracked
-    region off at the far end): trusted to 1 px, the card's 3 px beside the sleeve, inside the
-    sleeve's region, pass for the card over it. Asking each side to show deeper than 4 px inside
-    the other's region, the verdict is not conclusive; a file over a folder's lip 15 px deep
-    still is."""
-    card = flat_view(rectangle(30, 90, 20, 90), RED_RGB)
+    region off at the far end, as sleeve_over_card seed 715's): trusted to 1 px, the card's 3 px
+    beside the sleeve, inside the sleeve's region, pass for the card over it. Asking each side
+    to show, in as many votes as a side needs, deeper than 3 px inside the other's region, the
+    verdict is not conclusive; a file over a folder's lip 15 px deep still is."""
+    card = flat_view(rectangle(30, 90, 20, 120), RED_RGB)
     sleeve = flat_view(rectangle(20, 100, 60, 150), GREEN_RGB)
     sleeve_region = flat_view(rectangle(20, 100, 56, 150), GREEN_RGB)
     image = compose(card, sleeve)
     trusting = HierarchyParams(boundary_margin_px=1)
-    strict = dataclasses.replace(trusting, mutual_depth_px=4)
+    strict = dataclasses.replace(trusting, mutual_depth_px=3)
     fooled = estimate_hierarchy(image, sleeve_region, card, trusting)
     assert fooled.relation is Relation.MUTUAL and fooled.conclusive
     assert not estimate_hierarchy(image, sleeve_region, card, strict).conclusive
