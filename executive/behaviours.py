@@ -154,7 +154,7 @@ class HierarchyCheck(py_trees.behaviour.Behaviour):
         self._looks += 1
         look = f" look {self._looks}" if self._looks > 1 else ""
         label = f"{self.step.id} #{self.attempt}{look}: {region_a} vs {region_b}"
-        observation = self.context.eye.check_pair(region_a, region_b, self.step.delta, label)
+        observation = self.context.eye.check_pair(region_a, region_b, self.step.delta, label, check.expect)
         met = goal_met(check.goal, observation.relation, check.expect, observation.delta_norm_m,
                        self.step.params["delta0_m"], observation.delta_bound_m)
         looking_again = observation.cannot_tell is not None and self._looks < self.LOOKS

@@ -24,12 +24,16 @@ _AXES = {"x": 0, "y": 1}
 PERCEPTION_PERIOD_S = 0.2  # tracked regions are updated from a frame this often
 # Regions are trusted to a pixel, rendered or tracked (tracked ones are ~1 px off the rendered
 # ones, bench/tracking.py): at the default 2 px the thin strip where an egg just rests on the
-# blade's edge is all margin and votes nothing. But not a mutual verdict on a strip along a
-# region's edge: at one end a tracked region can be several pixels off (sleeve_over_card seed
-# 715: the sleeve's mouth 4 px past the real one; the card beside it, 3 px of it inside the
-# sleeve's region, passed for the card over the sleeve — "inside", a false success). 3 px, not
-# 4: card_into_envelope's card over the envelope's lip shows 5 px deep at 320x240.
-CHECK_HIERARCHY = HierarchyParams(boundary_margin_px=1, mutual_depth_px=3)
+# blade's edge is all margin and votes nothing.
+CHECK_HIERARCHY = HierarchyParams(boundary_margin_px=1)
+# But a check whose goal is mutual does not reach it on a strip along a region's edge: at one end
+# a tracked region can be several pixels off (sleeve_over_card seed 715: the sleeve's mouth 4 px
+# past the real one; the card beside it, 3 px of it inside the sleeve's region, passed for the
+# card over the sleeve — "inside", a false success). 3 px, not 4: card_into_envelope's card over
+# the envelope's lip shows 5 px deep at 320x240. Other goals keep the verdict as it is: a mutual
+# blade and egg (pushed, a miss) still moves the aim by δ — with the rule, serve_egg seed 513 could
+# not tell and ran out of scoops.
+MUTUAL_GOAL_DEPTH_PX = 3
 # What a pair hides of each other, for the tracker: without the third-body test, whose ring of
 # surroundings takes in the robot's hand (a check masks it; the tracker follows what it holds),
 # and a pale soap beside a pale hand would be "hidden" wherever it shows; and without a borrowed
@@ -37,7 +41,7 @@ CHECK_HIERARCHY = HierarchyParams(boundary_margin_px=1, mutual_depth_px=3)
 # inside the plain tray's region), and what matches neither is "hidden" for the tracker — with
 # it, notebook_back_on_tray's seed 505 lost the notebook and failed; without it, the run is the
 # one before tolerances were borrowed, tick for tick.
-TRACKING_HIERARCHY = replace(CHECK_HIERARCHY, palette_size=0, borrowed_tolerance=0.0, mutual_depth_px=0)
+TRACKING_HIERARCHY = replace(CHECK_HIERARCHY, palette_size=0, borrowed_tolerance=0.0)
 
 
 # A tracked region in sight whose best pose explains less than this of the frame is lost, not
@@ -138,9 +142,11 @@ class Eye:
             hidden[region_a, region_b], hidden[region_b, region_a] = hidden_a, hidden_b
         return hidden
 
-    def check_pair(self, region_a: str, region_b: str, delta: DeltaSpec, label: str) -> Observation:
+    def check_pair(self, region_a: str, region_b: str, delta: DeltaSpec, label: str,
+                   expect: Relation | None = None) -> Observation:
         """Relation of A to B in a fresh frame, δ on the contact plane with its bound, and a
-        saved picture — or why the camera cannot tell."""
+        saved picture — or why the camera cannot tell. ``expect``: the relation the check's
+        goal wants, if any (mutual asks each side to show MUTUAL_GOAL_DEPTH_PX deep)."""
         frame = self.perceive()
         view_a, view_b = self.view(region_a), self.view(region_b)
         unseen = self._unseen(region_a, view_a, region_b) or self._unseen(region_b, view_b, region_a)
@@ -150,7 +156,9 @@ class Eye:
                                cannot_tell=unseen)
         # The robot's own links vote for neither region: a white hand is not a white envelope.
         robot = self._robot if self._robot is not None else self.world.robot_mask()
-        result = estimate_hierarchy(frame, view_a, view_b, self.params, occluder_mask=robot)
+        params = replace(self.params, mutual_depth_px=MUTUAL_GOAL_DEPTH_PX) if expect is Relation.MUTUAL \
+            else self.params
+        result = estimate_hierarchy(frame, view_a, view_b, params, occluder_mask=robot)
         if not result.conclusive:
             reason = (f"the votes do not decide ({result.votes_a_px} px for {region_a}, {result.votes_b_px} px "
                       f"for {region_b} of {result.usable_px} usable)")

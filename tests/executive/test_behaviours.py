@@ -88,7 +88,7 @@ class ScriptedEye:
     mode: str = "tracked"
     looks: int = 0
 
-    def check_pair(self, region_a, region_b, delta, label):
+    def check_pair(self, region_a, region_b, delta, label, expect=None):
         self.looks += 1
         return self.observations.pop(0)
 

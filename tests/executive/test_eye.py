@@ -105,3 +105,37 @@ def test_a_planar_region_that_explains_nothing_where_it_shows_is_lost_though_the
     assert observation.relation is None
     assert observation.cannot_tell == "pot's region is lost (it explains 0.01 of the frame)"
     assert check_lid(compose(PAN, POT, LID_OVER_POT), pot_likelihood=0.6).relation is Relation.ONE_WAY_UP
+
+
+class StillRegions:
+    """Planar regions that stay where they are, never lost."""
+
+    def __init__(self, views: dict[str, ObjectView]) -> None:
+        self.views = views
+
+    def step(self, image, hidden, robot_mask) -> None:
+        pass
+
+    def view(self, name: str) -> ObjectView:
+        return self.views[name]
+
+    def planar_estimate(self, name: str):
+        return None
+
+    def stand_in_share(self, name: str) -> float | None:
+        return None
+
+
+def test_a_mutual_goal_is_not_reached_on_a_strip_along_a_region_too_big_at_one_end():
+    """sleeve_over_card seed 715 in small: the sleeve wholly over the card, its region 4 px too
+    long at its mouth, so 3 px of the card beside it lie inside it. A check that wants mutual
+    (the card inside) cannot tell; one that wants anything else reads the relation as it is."""
+    card = flat_view(rectangle(30, 90, 20, 120), np.array([232, 195, 36], np.uint8))
+    sleeve = flat_view(rectangle(20, 100, 60, 150), np.array([23, 146, 60], np.uint8))
+    sleeve_region = flat_view(rectangle(20, 100, 56, 150), np.array([23, 146, 60], np.uint8))
+    frame = compose(card, sleeve)
+    world = SimpleNamespace(camera=None, image_rgb=lambda: frame, robot_mask=lambda: np.zeros(frame.shape[:2], bool))
+    eye = Eye(world, None, StillRegions({"sleeve": sleeve_region, "card": card}))  # type: ignore[arg-type]
+    wanting_inside = eye.check_pair("sleeve", "card", DeltaSpec(), "sleeve vs card", Relation.MUTUAL)
+    assert wanting_inside.relation is None and wanting_inside.cannot_tell.startswith("the votes do not decide")
+    assert eye.check_pair("sleeve", "card", DeltaSpec(), "sleeve vs card").relation is Relation.MUTUAL
