@@ -276,7 +276,8 @@ class HierarchyResult:
                  is then the plain majority of whatever votes there were, or independent), or
                  when one side had evidence and as many pixels as a side needs could be the
                  other (undecided, or its votes too thin to be coherent); the relation is
-                 then the side seen.
+                 then the side seen. Also False for a mutual verdict a side of which does
+                 not show deeper than mutual_depth_px inside the other's region.
     gain_a / gain_b: per-channel light gain (image / template) applied to each template.
     shift_a_yx / shift_b_yx: the shift each template was compared at (its pixel (y + dy, x + dx)
                  with the frame's (y, x)) [px].
