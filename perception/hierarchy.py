@@ -400,7 +400,7 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
 
     labels = np.zeros(usable.shape, np.uint8)
     for label, mask in masks.items():  # disjoint masks
-        cv2.add(labels, int(label), dst=labels, mask=mask)  # type: ignore[call-overload]
+        cv2.add(labels, int(label), dst=labels, mask=mask)
     usable_px = overlap_px - count[PixelLabel.BOUNDARY]
     return HierarchyResult(
         relation=relation, overlap_px=overlap_px, usable_px=usable_px,
@@ -464,9 +464,10 @@ def _classify(overlap: np.ndarray, usable: np.ndarray, distances: tuple[np.ndarr
     # pixels; the image's distances over the matched ones.
     # Sharp: the templates' mean contrast over the usable pixels reaches min_template_contrast,
     # i.e. the sum of (contrast - min_template_contrast) over them is not negative.
-    near_contrast = cv2.boxFilter(cv2.subtract(contrast, int(params.min_template_contrast), mask=usable,
-                                               dtype=cv2.CV_16S),
-                                  cv2.CV_16S, (patch_px, patch_px), normalize=False, borderType=cv2.BORDER_CONSTANT)
+    above_contrast = cv2.subtract(contrast, int(params.min_template_contrast), mask=usable,  # type: ignore[call-overload]
+                                  dtype=cv2.CV_16S)
+    near_contrast = cv2.boxFilter(above_contrast, cv2.CV_16S, (patch_px, patch_px), normalize=False,
+                                  borderType=cv2.BORDER_CONSTANT)
     sharp = cv2.compare(near_contrast, 0, cv2.CMP_GE)  # type: ignore[call-overload]
     near_count = _patch_count(pool, patch_px, cv2.CV_16U)
     near_difference = cv2.boxFilter(cv2.subtract(distance_b, distance_a, mask=pool, dtype=cv2.CV_16S), cv2.CV_16S,
