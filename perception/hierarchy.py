@@ -464,14 +464,10 @@ def _classify(overlap: np.ndarray, usable: np.ndarray, distances: tuple[np.ndarr
     # pixels; the image's distances over the matched ones.
     # Sharp: the templates' mean contrast over the usable pixels reaches min_template_contrast,
     # i.e. the sum of (contrast - min_template_contrast) over them is not negative.
-    above_contrast = cv2.subtract(contrast, int(params.min_template_contrast), mask=usable,  # type: ignore[call-overload]
-                                  dtype=cv2.CV_16S)
-    near_contrast = cv2.boxFilter(above_contrast, cv2.CV_16S, (patch_px, patch_px), normalize=False,
-                                  borderType=cv2.BORDER_CONSTANT)
+    near_contrast = _signed_pool_sum(usable, contrast, int(params.min_template_contrast), patch_px)
     sharp = cv2.compare(near_contrast, 0, cv2.CMP_GE)  # type: ignore[call-overload]
     near_count = _patch_count(pool, patch_px, cv2.CV_16U)
-    near_difference = cv2.boxFilter(cv2.subtract(distance_b, distance_a, mask=pool, dtype=cv2.CV_16S), cv2.CV_16S,
-                                    (patch_px, patch_px), normalize=False, borderType=cv2.BORDER_CONSTANT)
+    near_difference = _signed_pool_sum(pool, distance_b, distance_a, patch_px)
     decided = cv2.bitwise_and(pool, sharp)
     near_margin = cv2.multiply(near_count, int(params.vote_margin), dtype=cv2.CV_16S)
     raw_a = cv2.bitwise_and(cv2.bitwise_and(decided, matched_a),
@@ -547,9 +543,7 @@ def _summed_colour_distance(pool: np.ndarray, first: colour.Planes, second: colo
     pool's pixels: count times the L1 distance of the two mean colours (float32)."""
     total = np.zeros(pool.shape, np.float32)
     for one, other in zip(first, second):
-        signed = cv2.subtract(one, other, mask=pool, dtype=cv2.CV_16S)
-        total += np.abs(cv2.boxFilter(signed, cv2.CV_32F, (patch_px, patch_px), normalize=False,
-                                      borderType=cv2.BORDER_CONSTANT))
+        total += np.abs(_signed_pool_sum(pool, one, other, patch_px, cv2.CV_32F))
     return total
 
 
@@ -687,12 +681,20 @@ def _patch_sums(pool: np.ndarray, images: tuple[np.ndarray, ...],
     return (_patch_count(pool, patch_px), *(_pool_sum(pool, image, patch_px) for image in images))
 
 
-def _pool_sum(pool: np.ndarray, image: np.ndarray, patch_px: int, depth: int = cv2.CV_32F) -> np.ndarray:
+def _pool_sum(pool: np.ndarray, image: np.ndarray, patch_px: int) -> np.ndarray:
     """Over each pixel's patch_px² patch, the uint8 image's sum over the pixels in the ``pool``
-    (0/255), float32 (exact: integers far below 2^24; or ``depth``: cv2.CV_16U for a patch of at
-    most PATCH_PX_MAX a side)."""
-    return cv2.boxFilter(cv2.bitwise_and(image, pool), depth, (patch_px, patch_px), normalize=False,
+    (0/255), float32 (exact: integers far below 2^24)."""
+    return cv2.boxFilter(cv2.bitwise_and(image, pool), cv2.CV_32F, (patch_px, patch_px), normalize=False,
                          borderType=cv2.BORDER_CONSTANT)
+
+
+def _signed_pool_sum(pool: np.ndarray, minuend: np.ndarray, subtrahend: np.ndarray | int, patch_px: int,
+                     depth: int = cv2.CV_16S) -> np.ndarray:
+    """Over each pixel's patch_px² patch, the sum of minuend - subtrahend (uint8 images, or a
+    whole number) over the pixels in the ``pool`` (0/255): 16-bit signed (|sum| <= 255 x
+    PATCH_PX_MAX² < 2^15), or ``depth`` (cv2.CV_32F for a wider patch)."""
+    signed = cv2.subtract(minuend, subtrahend, mask=pool, dtype=cv2.CV_16S)  # type: ignore[arg-type]
+    return cv2.boxFilter(signed, depth, (patch_px, patch_px), normalize=False, borderType=cv2.BORDER_CONSTANT)
 
 
 def _check_inputs(image: np.ndarray, view_a: ObjectView, view_b: ObjectView) -> None:
