@@ -18,12 +18,11 @@ BLADE_APART = flat_view(rectangle(80, 110, 20, 140), np.array([40, 90, 200], np.
 BLADE_OVER_EGG = flat_view(rectangle(30, 80, 40, 100), np.array([40, 90, 200], np.uint8))
 
 
-class ScriptedTracking:
-    """Regions that stay where they are; the egg's cut reports ``egg_share`` of itself matched."""
+class StillRegions:
+    """Regions that stay where they are, never lost; the fakes below change one answer each."""
 
-    def __init__(self, blade: ObjectView, egg_share: float) -> None:
-        self.views = {"blade": blade, "egg": EGG}
-        self.egg_share = egg_share
+    def __init__(self, views: dict[str, ObjectView]) -> None:
+        self.views = views
 
     def step(self, image, hidden, robot_mask) -> None:
         pass
@@ -32,15 +31,32 @@ class ScriptedTracking:
         return self.views[name]
 
     def planar_estimate(self, name: str):
-        return None  # both are cut anew each frame here
+        return None
+
+    def stand_in_share(self, name: str) -> float | None:
+        return None
+
+
+def eye_on(frame: np.ndarray, tracking: StillRegions, pairs: tuple[tuple[str, str], ...] = ()) -> Eye:
+    """An eye whose camera always shows ``frame``, with no robot in it."""
+    world = SimpleNamespace(camera=None, image_rgb=lambda: frame, robot_mask=lambda: np.zeros(frame.shape[:2], bool))
+    return Eye(world, None, tracking, pairs=pairs)  # type: ignore[arg-type]
+
+
+class ScriptedTracking(StillRegions):
+    """The blade and the egg, both cut anew each frame; the egg's cut reports ``egg_share`` of
+    itself matched."""
+
+    def __init__(self, blade: ObjectView, egg_share: float) -> None:
+        super().__init__({"blade": blade, "egg": EGG})
+        self.egg_share = egg_share
 
     def stand_in_share(self, name: str) -> float | None:
         return self.egg_share if name == "egg" else None  # the egg's cut failed: its last region stands in
 
 
 def check(frame: np.ndarray, blade: ObjectView, egg_share: float):
-    world = SimpleNamespace(camera=None, image_rgb=lambda: frame, robot_mask=lambda: np.zeros(frame.shape[:2], bool))
-    eye = Eye(world, None, ScriptedTracking(blade, egg_share), pairs=(("blade", "egg"),))  # type: ignore[arg-type]
+    eye = eye_on(frame, ScriptedTracking(blade, egg_share), pairs=(("blade", "egg"),))
     eye.perceive()  # the frame before: what the blade covered of the egg then
     return eye.check_pair("blade", "egg", DeltaSpec(), "blade vs egg")
 
@@ -68,31 +84,21 @@ POT = flat_view(rectangle(30, 90, 40, 110), np.array([190, 50, 40], np.uint8))
 LID_OVER_POT = flat_view(rectangle(25, 85, 35, 105), np.array([215, 215, 75], np.uint8))
 
 
-class KnockedPotTracking:
+class KnockedPotTracking(StillRegions):
     """A lid's region and a pot's planar one that no longer explains the frame where it shows
     (``pot_likelihood``), its boundary in sight."""
 
     def __init__(self, pot_likelihood: float) -> None:
-        self.views = {"lid": LID_OVER_POT, "pot": POT}
+        super().__init__({"lid": LID_OVER_POT, "pot": POT})
         self.pot_likelihood = pot_likelihood
-
-    def step(self, image, hidden, robot_mask) -> None:
-        pass
-
-    def view(self, name: str) -> ObjectView:
-        return self.views[name]
 
     def planar_estimate(self, name: str):
         likelihood = self.pot_likelihood if name == "pot" else 1.0
         return TrackEstimate(pose=np.eye(4), view=self.views[name], likelihood=likelihood, effective_particles=200.0)
 
-    def stand_in_share(self, name: str) -> float | None:
-        return None
-
 
 def check_lid(frame: np.ndarray, pot_likelihood: float):
-    world = SimpleNamespace(camera=None, image_rgb=lambda: frame, robot_mask=lambda: np.zeros(frame.shape[:2], bool))
-    eye = Eye(world, None, KnockedPotTracking(pot_likelihood), pairs=(("lid", "pot"),))  # type: ignore[arg-type]
+    eye = eye_on(frame, KnockedPotTracking(pot_likelihood), pairs=(("lid", "pot"),))
     eye.perceive()
     return eye.check_pair("lid", "pot", DeltaSpec(), "lid vs pot")
 
@@ -107,25 +113,6 @@ def test_a_planar_region_that_explains_nothing_where_it_shows_is_lost_though_the
     assert check_lid(compose(PAN, POT, LID_OVER_POT), pot_likelihood=0.6).relation is Relation.ONE_WAY_UP
 
 
-class StillRegions:
-    """Planar regions that stay where they are, never lost."""
-
-    def __init__(self, views: dict[str, ObjectView]) -> None:
-        self.views = views
-
-    def step(self, image, hidden, robot_mask) -> None:
-        pass
-
-    def view(self, name: str) -> ObjectView:
-        return self.views[name]
-
-    def planar_estimate(self, name: str):
-        return None
-
-    def stand_in_share(self, name: str) -> float | None:
-        return None
-
-
 def test_a_mutual_goal_is_not_reached_on_a_strip_along_a_region_too_big_at_one_end():
     """sleeve_over_card seed 715 in small: the sleeve wholly over the card, its region 4 px too
     long at its mouth, so 3 px of the card beside it lie inside it. A check that wants mutual
@@ -133,9 +120,7 @@ def test_a_mutual_goal_is_not_reached_on_a_strip_along_a_region_too_big_at_one_e
     card = flat_view(rectangle(30, 90, 20, 120), np.array([232, 195, 36], np.uint8))
     sleeve = flat_view(rectangle(20, 100, 60, 150), np.array([23, 146, 60], np.uint8))
     sleeve_region = flat_view(rectangle(20, 100, 56, 150), np.array([23, 146, 60], np.uint8))
-    frame = compose(card, sleeve)
-    world = SimpleNamespace(camera=None, image_rgb=lambda: frame, robot_mask=lambda: np.zeros(frame.shape[:2], bool))
-    eye = Eye(world, None, StillRegions({"sleeve": sleeve_region, "card": card}))  # type: ignore[arg-type]
+    eye = eye_on(compose(card, sleeve), StillRegions({"sleeve": sleeve_region, "card": card}))
     wanting_inside = eye.check_pair("sleeve", "card", DeltaSpec(), "sleeve vs card", Relation.MUTUAL)
     assert wanting_inside.relation is None and wanting_inside.cannot_tell.startswith("the votes do not decide")
     assert eye.check_pair("sleeve", "card", DeltaSpec(), "sleeve vs card").relation is Relation.MUTUAL
