@@ -30,8 +30,9 @@ def window(array: np.ndarray, box: tuple[int, int, int, int], shift_yx: tuple[in
 
 
 def planes(image: np.ndarray) -> Planes:
-    """An HxWx3 image's colour planes (cv2.split: a fifth faster than extracting each on a crop)."""
-    return tuple(cv2.split(image))
+    """An HxWx3 image's colour planes: cv2.split of a contiguous copy (a crop of a frame splits
+    at half the speed of the same pixels copied out first; a fifth faster than extracting each)."""
+    return tuple(cv2.split(np.ascontiguousarray(image)))
 
 
 def lit_planes(appearance: np.ndarray, gain: np.ndarray) -> Planes:
