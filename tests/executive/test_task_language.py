@@ -182,6 +182,7 @@ MISTAKES = {
     "unknown_subtree_file": (
         "  - subtree:\n      file: place_that.yaml\n      id: first\n", (7, 13), "no subtree file 'place_that.yaml'"),
     "id_with_a_slash": (item(PLACE.replace("id: place", "id: a/b")), (7, 9), "only letters, digits, _ and -"),
+    "id_yaml_reads_as_a_boolean": (item(PLACE.replace("id: place", "id: on")), (7, 9), "quote it, 'on'"),
 }
 
 
