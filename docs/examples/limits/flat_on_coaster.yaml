@@ -1,0 +1,12 @@
+# The flat box onto the coaster (Op.1, Alg. 1), as tea_on_coaster.yaml.
+format: contact-executive/task/1
+task: flat_on_coaster
+scene: flat_coaster.yaml
+success: tea_on_coaster
+max_ticks: 9000
+steps:
+  - op: cover
+    bind: {A: tea, B: coaster, C: table}
+    skill: put_tea
+    delta: {plane_z_m: 0.006, components: [x, y]}
+    params: {theta0: [0.0, 0.0], eta: 1.0, delta0_m: 0.012, max_attempts: 4}
