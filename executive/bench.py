@@ -125,19 +125,32 @@ def summarise(records: list[dict], task_name: str, recovery: bool) -> dict:
     }
 
 
+# A one-sigma bound covers about 68 % of the errors when it is honest.
+ONE_SIGMA_SHARE = 0.68
+# Past this many bounds at ONE_SIGMA_SHARE the table warns: the goals trust δ more than it is worth
+# (the shipped tasks' bounds stand at 0.4-0.7; a box on a small coaster's at 1.5-1.7).
+OPTIMISTIC_BOUND_FACTOR = 1.25
+
+
 def _delta_errors(checks: list[dict]) -> dict:
     """|δ − δ from rendered regions| over the checks that measured δ [mm]: its median and 95th
-    percentile, and the share of those checks whose bound covered it (None without any). A check
-    that could not tell measured none (its δ is logged as zeros)."""
+    percentile, the share of those checks whose bound covered it, and how many times its bound
+    the error reaches at ONE_SIGMA_SHARE of them (about 1 or less when the bound is a fair one
+    sigma; None without any). A check that could not tell measured none (its δ is logged as
+    zeros)."""
     measured = [c for c in checks if c.get("goal") != "accompany" and c.get("true_delta_m") is not None
                 and not c.get("cannot_tell") and len(c["delta_m"]) == len(c["true_delta_m"])]
     errors = np.array([float(np.linalg.norm(np.subtract(c["delta_m"], c["true_delta_m"]))) for c in measured])
     if not len(errors):
-        return {"median_delta_error_mm": None, "p95_delta_error_mm": None, "delta_within_bound": None}
+        return {"median_delta_error_mm": None, "p95_delta_error_mm": None, "delta_within_bound": None,
+                "delta_bound_factor": None}
     bounds = np.array([c.get("delta_bound_m") or 0.0 for c in measured])
+    # A bound of nothing (none logged) counts as a tenth of a millimetre: the factor stays finite.
+    factors = errors / np.maximum(bounds, 1e-4)
     return {"median_delta_error_mm": round(1e3 * float(np.median(errors)), 2),
             "p95_delta_error_mm": round(1e3 * float(np.percentile(errors, 95)), 2),
-            "delta_within_bound": round(float(np.mean(errors <= bounds)), 3)}
+            "delta_within_bound": round(float(np.mean(errors <= bounds)), 3),
+            "delta_bound_factor": round(float(np.percentile(factors, 100 * ONE_SIGMA_SHARE)), 2)}
 
 
 def run_bench(task_path: Path, options: BenchOptions) -> dict:
@@ -188,6 +201,11 @@ def table(summary: dict) -> str:
                      f"median error {summary['median_delta_error_mm']} mm, 95th percentile "
                      f"{summary['p95_delta_error_mm']} mm; within its bound in "
                      f"{100 * summary['delta_within_bound']:.0f} % of the checks"))
+        factor = summary["delta_bound_factor"]
+        if factor > OPTIMISTIC_BOUND_FACTOR:
+            rows.append(("  its bound is optimistic here",
+                         f"at {100 * ONE_SIGMA_SHARE:.0f} % of the checks δ is off by {factor:.1f}x it (a fair "
+                         f"bound: 1x): keep δ0 well inside what counts as done, or a goal may pass on a miss"))
     rows += [("false successes (tree: done; world: not)", _seeds(summary, "false_success")),
              ("false failures (tree: failed; world: done)", _seeds(summary, "false_failure")),
              ("checks that could not tell", _seeds(summary, "cannot_tell"))]

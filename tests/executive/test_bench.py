@@ -8,9 +8,10 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
-from executive.bench import TrialJob, run_trial, summarise
+from executive.bench import OPTIMISTIC_BOUND_FACTOR, TrialJob, run_trial, summarise, table
 from trees import shipped_tasks
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -65,6 +66,22 @@ def test_summary_reports_the_delta_error_against_rendered_regions_and_how_often_
     assert summary["median_delta_error_mm"] == 5.0
     assert summary["p95_delta_error_mm"] == 9.5  # errors 5, 0 and 10 mm
     assert summary["delta_within_bound"] == round(2 / 3, 3)  # the 10 mm error exceeds its 6 mm bound
+    # Errors 0, 5/6 and 10/6 of their bounds: at 68 % of them, 1.33 bounds (interpolated).
+    assert summary["delta_bound_factor"] == round(np.percentile([0.0, 5 / 6, 10 / 6], 68), 2)
+
+
+def _measured(errors_mm: list[float], bound_mm: float) -> dict:
+    checks = [{"relation": "one_way_up", "true_relation": "one_way_up", "delta_m": [error / 1e3, 0.0],
+               "true_delta_m": [0.0, 0.0], "delta_bound_m": bound_mm / 1e3, "cannot_tell": None} for error in errors_mm]
+    return {"seed": 0, "status": "success", "success": True, "tree_success": True, "reason": "",
+            "attempts": {"cover": 1}, "checks": checks}
+
+
+def test_the_table_warns_when_the_errors_outgrow_the_bound_that_goals_count():
+    fair = summarise([_measured([1.0, 2.0, 2.5, 3.0, 4.0], 3.0)], "t", True)
+    optimistic = summarise([_measured([4.0, 6.0, 8.0, 9.0, 12.0], 3.0)], "t", True)
+    assert fair["delta_bound_factor"] <= 1.0 < OPTIMISTIC_BOUND_FACTOR < optimistic["delta_bound_factor"]
+    assert "optimistic" not in table(fair) and "its bound is optimistic here" in table(optimistic)
 
 
 def test_killed_bench_keeps_every_trial_it_finished(tmp_path):
