@@ -50,7 +50,7 @@ def kind_of(value: Any) -> str:
 
 def string(node: Located, what: str) -> str:
     if not isinstance(node.value, str) or not node.value.strip():
-        # YAML 1.1 reads a bare on, off, yes, no (any case) as true/false: a step called "on".
+        # YAML 1.1 reads a bare on, off, yes, no (lower, title or upper case) as true/false: a step "on".
         quote = " (YAML reads a bare on, off, yes or no as true/false: quote it, 'on')" \
             if isinstance(node.value, bool) else ""
         raise node.error(f"{what} must be a non-empty string, got {kind_of(node.value)}{quote}")
