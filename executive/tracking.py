@@ -24,7 +24,7 @@ from perception.segment import (
     reference_colours,
     segment_deformable,
 )
-from perception.tracker import PlanarTracker, TrackerParams, TrackEstimate, back_project_to_plane
+from perception.tracker import PlanarTracker, TrackerParams, TrackEstimate, back_project_to_plane, project
 from skills.world import World
 
 # Fewer samples than the tracker's defaults: checks need a region every 0.2 s, and the
@@ -43,6 +43,13 @@ RESTING_TRACKER = replace(EXECUTIVE_TRACKER, translation_sigma_m=(0.0001, 0.0001
 # (perception.registration): a third of a pixel, three times the worst of fifty noisy discs
 # (tests/perception/test_registration.py) — a render's shading and a lid's tilt are not in those.
 REGISTERED_CENTRE_PX = 0.35
+# The frame places a region by its colours only if its sides show less than this in the frame
+# [px], where it was taken at t = 0 and where it is: the outline taken at t = 0 carries the
+# sides seen from there, and where a solid is set down others show — a 2.4 cm soap bar's sides
+# reached 2 px in its hand at t = 0, and its registered region on the dish sat 0.5-0.75 px off
+# the bar, the particles' 0.1-0.3 px (δ off the rendered regions' by 2.2 mm at the median,
+# 0.8 mm without).
+SIDES_SHOW_PX = 0.5
 
 
 def _translated(image: np.ndarray, shift_px: np.ndarray) -> np.ndarray:
@@ -124,9 +131,13 @@ class RegionTracking:
         self.followers: dict[str, PlanarTracker | DeformableRegion] = {}
         self._reference_colours: dict[str, np.ndarray] = {}
         self._registered: dict[str, TrackEstimate] = {}
+        self._sides_m: dict[str, float] = {}
+        self._sides_at_start_px: dict[str, float] = {}
         self._tool_poses = self._hand_poses()
         for name, (obj, _) in self.regions.items():
             start = world.start_region(name)
+            self._sides_m[name] = start.sides_m
+            self._sides_at_start_px[name] = sides_reach_px(world.camera, start.transform_object_to_world, start.sides_m)
             if obj in deformable:
                 self.followers[name] = DeformableRegion(start.view)
             else:
@@ -205,8 +216,12 @@ class RegionTracking:
                   robot_mask: np.ndarray | None) -> TrackEstimate | None:
         """The tracker's estimate moved in its object's plane by the shift at which the frame
         shows the region (perception.registration), its spread REGISTERED_CENTRE_PX there;
-        None where the frame does not place it. The particles are left as they are."""
+        None where the frame does not place it, or where the object's sides reach SIDES_SHOW_PX
+        (sides_reach_px) where it was at t = 0 or where it is. The particles are left as they are."""
         estimate = tracker.estimate
+        sides_now_px = sides_reach_px(tracker.camera, estimate.pose, self._sides_m[name])
+        if max(self._sides_at_start_px[name], sides_now_px) >= SIDES_SHOW_PX:
+            return None
         registration = register(image, estimate.view, self._reference_colours[name], excluded=robot_mask)
         if registration is None:
             return None
@@ -224,6 +239,17 @@ class RegionTracking:
         """(dx, dy) of each held region the deformable one lay on, since the last frame."""
         shifts = [carrier_shift_px(before[name], before[carrier], self.view(carrier).mask) for carrier in carriers]
         return [shift for shift in shifts if shift is not None]
+
+
+def sides_reach_px(camera, transform_object_to_world: np.ndarray, sides_m: float) -> float:
+    """How far apart [px] the camera sees the top and the bottom of sides ``sides_m`` tall [m],
+    standing along the object frame's z at its origin: the width a solid's side shows beside its
+    face (0 for a sheet)."""
+    if sides_m <= 0.0:
+        return 0.0
+    origin, up = transform_object_to_world[:3, 3], transform_object_to_world[:3, 2]
+    top, bottom = project(camera, np.array([origin + 0.5 * sides_m * up, origin - 0.5 * sides_m * up]))
+    return float(np.linalg.norm(top - bottom))
 
 
 def carrier_shift_px(region: np.ndarray, carrier_before: np.ndarray, carrier_now: np.ndarray) -> np.ndarray | None:

@@ -221,19 +221,30 @@ def lid_knob(spec: LidSpec) -> Anchor:
     return np.array([0.0, 0.0, spec.knob_height_m]), np.array([0.0, 0.0, 1.0])
 
 
+def box_height_m(spec: BoxSpec) -> float:
+    return 2.0 * float(spec.half_extents_m[2])
+
+
+def cylinder_height_m(spec: CylinderSpec) -> float:
+    return float(spec.height_m)
+
+
 @dataclass(frozen=True)
 class PartType:
     """A part kind: its spec's dataclass, what its pose places, its anchors (name → the anchor
     from its spec: position in the part's frame and the axis a grip slides along), the fields
-    that name files, and — for a kind from a package — ``build(client, spec, position,
-    orientation_xyzw) → body id`` (the built-in kinds' builders are sims.parts.BUILDERS). A
-    package's builder imports PyBullet inside itself, so scene files validate without it."""
+    that name files, how tall the sides of a solid kind stand along its frame's z
+    (``sides_m(spec)`` [m]; None: not known, as for a pan's, or none), and — for a kind from a
+    package — ``build(client, spec, position, orientation_xyzw) → body id`` (the built-in kinds'
+    builders are sims.parts.BUILDERS). A package's builder imports PyBullet inside itself, so
+    scene files validate without it."""
 
     spec: type
     summary: str
     anchors: dict[str, Callable] = field(default_factory=dict)
     files: tuple[str, ...] = ()
     build: Callable[..., int] | None = None
+    sides_m: Callable[..., float] | None = None
 
     def kind(self, name: str) -> PartKind:
         return PartKind(name, self.summary, {each.name: each.default for each in fields(self.spec)},
@@ -241,10 +252,11 @@ class PartType:
 
 
 PART_TYPES: dict[str, PartType] = {
-    "box": PartType(BoxSpec, "a box; frame at its centre; mass 0 fixes it"),
-    "sheet": PartType(BoxSpec, "a thin box: give half_extents_m with a small z"),
-    "cylinder": PartType(CylinderSpec, "a cylinder along z; frame at its bottom centre; mass 0 fixes it"),
-    "disc": PartType(CylinderSpec, "a short cylinder; frame at its bottom centre"),
+    "box": PartType(BoxSpec, "a box; frame at its centre; mass 0 fixes it", sides_m=box_height_m),
+    "sheet": PartType(BoxSpec, "a thin box: give half_extents_m with a small z", sides_m=box_height_m),
+    "cylinder": PartType(CylinderSpec, "a cylinder along z; frame at its bottom centre; mass 0 fixes it",
+                         sides_m=cylinder_height_m),
+    "disc": PartType(CylinderSpec, "a short cylinder; frame at its bottom centre", sides_m=cylinder_height_m),
     "tray": PartType(TraySpec, "a flat tray with a low rim; frame at its bottom centre; mass 0 fixes it"),
     "pan": PartType(PanSpec, "a pan or a pot; frame at its bottom's underside centre, handle along +y",
                     {"handle_end": pan_handle_end}),

@@ -116,9 +116,12 @@ class PyBulletWorld:
         nominal_positions: dict[str, np.ndarray | None] = {}
         poses: dict[str, np.ndarray] = {}
         parts = {}
+        self._sides_m: dict[str, float] = {}
         for spec in scene.objects:
             part = part_spec(spec, draws, scene)
             parts[spec.name] = part
+            sides = part_type(spec.part).sides_m
+            self._sides_m[spec.name] = 0.0 if sides is None else sides(part)
             pose = spec.pose
             position = np.asarray(resolve(pose.position_m, draws), float)
             known: np.ndarray | None = nominal(pose.position_m)  # type: ignore[assignment]  # a list: an array
@@ -183,7 +186,8 @@ class PyBulletWorld:
                 raise RuntimeError(f"start_region({region!r}) is the region given at t = 0; the world has run")
             obj, links = self.regions[region]
             self._start_regions[region] = StartRegion(self.station.oracle_template(obj, links),
-                                                      self.station.transform_object_to_world(obj))
+                                                      self.station.transform_object_to_world(obj),
+                                                      self._sides_m[obj])
         return self._start_regions[region]
 
     def robot_mask(self) -> np.ndarray:

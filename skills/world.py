@@ -65,10 +65,13 @@ class Knowledge:
 
 @dataclass(frozen=True)
 class StartRegion:
-    """A region as given at t = 0: its view and its object's pose then (4x4, object to world)."""
+    """A region as given at t = 0: its view and its object's pose then (4x4, object to world);
+    sides_m: how tall the sides it may show stand along its frame's z [m] (a box's height; 0 for
+    a sheet, and for a shape whose sides are not known)."""
 
     view: ObjectView
     transform_object_to_world: np.ndarray
+    sides_m: float = 0.0
 
 
 class World(Protocol):

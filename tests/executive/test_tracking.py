@@ -2,11 +2,11 @@
 into something of its colours keeps its last region instead; a planar region in full view is
 placed by the frame, one half hidden keeps the particle filter's estimate."""
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from executive.tracking import REGISTERED_CENTRE_PX, DeformableRegion, RegionTracking
+from executive.tracking import REGISTERED_CENTRE_PX, DeformableRegion, RegionTracking, sides_reach_px
 from perception.hierarchy import ObjectView
 from perception.misalignment import PinholeCamera
 from skills.world import StartRegion
@@ -120,3 +120,32 @@ def test_a_region_half_under_a_hand_keeps_the_particle_filters_estimate():
     tracking = RegionTracking(LidOnTable(), ["lid"], (), np.random.default_rng(0))
     tracking.step(frame_with_lid((99.9, 79.5), hand=True), {})
     assert tracking.planar_estimate("lid") is tracking.followers["lid"].estimate
+
+
+@dataclass
+class BoxOnTable(LidOnTable):
+    """The lid's world, its region given as a box's whose sides stand 4 cm, 0.3 m off the
+    camera's axis: they show beside its top (2.4 px)."""
+
+    def start_region(self, name):
+        aside = np.eye(4)
+        aside[0, 3] = 0.3
+        return replace(super().start_region(name), transform_object_to_world=aside, sides_m=0.04)
+
+
+def test_a_solid_whose_sides_show_is_left_to_the_particles_not_placed_by_its_colours():
+    """The outline taken at t = 0 carries the sides seen from there; where the solid lies now
+    others show, and its colours would pull the region off it."""
+    tracking = RegionTracking(BoxOnTable(), ["lid"], (), np.random.default_rng(0))
+    tracking.step(frame_with_lid((99.9, 79.5)), {})
+    assert tracking.planar_estimate("lid") is tracking.followers["lid"].estimate
+
+
+def test_the_sides_reach_grows_off_the_camera_axis_and_is_nothing_for_a_sheet():
+    """DOWN looks straight down from 1 m, 200 px focal: a 4 cm side under the camera is seen end
+    on; 0.3 m off its axis, it spans f·(r/(Z−h/2) − r/(Z+h/2)) ≈ 2.4 px."""
+    at_centre, aside = np.eye(4), np.eye(4)
+    aside[0, 3] = 0.3
+    assert sides_reach_px(DOWN, at_centre, 0.04) < 1e-6
+    assert abs(sides_reach_px(DOWN, aside, 0.04) - 200.0 * (0.3 / 0.98 - 0.3 / 1.02)) < 1e-6
+    assert sides_reach_px(DOWN, aside, 0.0) == 0.0

@@ -124,3 +124,31 @@ def test_more_colours_than_the_part_has_links_is_refused_when_built(tmp_path):
     path.write_text(LID_SCENE.replace("[0.1, 0.1, 0.9, 1.0]]", "[0.1, 0.1, 0.9, 1.0], null, [0, 0, 0, 1]]"))
     with pytest.raises(Exception, match="lid.link_rgba gives 4 colours; a lid as built here has 2 link"):
         build_world(read_scene(path), 0)
+
+
+SIDES_SCENE = """\
+format: contact-executive/scene/1
+scene: sides
+description: a tea box on a coaster beside a tray
+objects:
+  coaster: {part: disc, radius_m: 0.05, height_m: 0.006, mass_kg: 0.0, pose: {position_m: [0.32, 0.02, 0.0]}}
+  tea: {part: box, half_extents_m: [0.04, 0.028, 0.02], pose: {position_m: [0.32, 0.02, 0.026]}}
+  tray: {part: tray, half_extents_m: [0.07, 0.055], pose: {position_m: [0.3, -0.15, 0.0]}}
+regions: {coaster: coaster, tea: tea, tray: tray}
+skills:
+  put_tea: {skill: place_on, hand: right, object: tea, onto: coaster, rest_height_m: 0.027}
+truths:
+  tea_on_coaster: {contact: [tea, coaster]}
+"""
+
+
+def test_a_region_is_given_with_how_tall_its_parts_sides_stand(tmp_path):
+    """A box's and a disc's sides from their sizes; a tray's are not known (0)."""
+    path = tmp_path / "sides.yaml"
+    path.write_text(SIDES_SCENE)
+    world, evaluation, _ = build_world(read_scene(path), 0)
+    try:
+        assert [world.start_region(name).sides_m for name in ("tea", "coaster", "tray")] == \
+            pytest.approx([0.04, 0.006, 0.0])
+    finally:
+        evaluation.close()
