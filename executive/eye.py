@@ -17,7 +17,7 @@ from executive.specs import DeltaSpec
 from executive.tracking import RegionTracking
 from perception.hierarchy import HierarchyParams, HierarchyResult, ObjectView, Relation, estimate_hierarchy
 from perception.misalignment import Plane, misalignment_m, pixel_to_plane_world, region_centroid_px
-from perception.overlay import check_picture, write_png
+from perception.overlay import cannot_tell_picture, check_picture, write_png
 from skills.world import World
 
 _AXES = {"x": 0, "y": 1}
@@ -152,7 +152,7 @@ class Eye:
         unseen = self._unseen(region_a, view_a, region_b) or self._unseen(region_b, view_b, region_a)
         if unseen:
             return Observation(None, None, np.zeros(len(delta.components)), None,
-                               self._save(frame, None, None, None, f"{label}: cannot tell, {unseen}"),
+                               self._save(frame, view_a, view_b, None, f"{label}: cannot tell, {unseen}"),
                                cannot_tell=unseen)
         # The robot's own links vote for neither region: a white hand is not a white envelope.
         robot = self._robot if self._robot is not None else self.world.robot_mask()
@@ -253,14 +253,15 @@ class Eye:
         chosen = np.array([full[_AXES[axis]] for axis in delta.components])
         return chosen, float(np.linalg.norm(chosen))
 
-    def _save(self, frame: np.ndarray, view_a, view_b, result, title: str) -> str | None:
+    def _save(self, frame: np.ndarray, view_a: ObjectView, view_b: ObjectView,
+              result: HierarchyResult | None, title: str) -> str | None:
+        """The check's picture in frames_dir: the votes and verdict, or (result None: a region
+        lost or out of view) the regions where the check found them, with why."""
         if self.frames_dir is None:
             return None
         self.frames_dir.mkdir(parents=True, exist_ok=True)
         path = self.frames_dir / f"check_{self.frames_taken:04d}.png"
-        if result is None:
-            write_png(str(path), frame)
-        else:
-            write_png(str(path), check_picture(frame, view_a, view_b, result, title=title, scale=3,
-                                          focus_padding_px=40))
+        picture = cannot_tell_picture(frame, view_a, view_b, title, scale=3, focus_padding_px=40) if result is None \
+            else check_picture(frame, view_a, view_b, result, title=title, scale=3, focus_padding_px=40)
+        write_png(str(path), picture)
         return str(path)

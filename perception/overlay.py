@@ -1,4 +1,5 @@
-"""Pictures of a hierarchy check: the frame, both regions, every pixel's vote, and the verdict."""
+"""Pictures of a hierarchy check: the frame, both regions, every pixel's vote, and the verdict —
+or, for a check that could not be judged, the regions where it found them and why."""
 
 from __future__ import annotations
 
@@ -49,28 +50,46 @@ def check_picture(image: np.ndarray, view_a: ObjectView, view_b: ObjectView,
     focus_padding_px: if given, both panels show only the two regions' bounding box grown by
     this much. Returns an RGB uint8 image, ``scale`` pixels per frame pixel, plus a text band.
     """
-    panels = [draw_regions(image, view_a, view_b), draw_votes(image, result)]
-    if focus_padding_px is not None:
-        rows, cols = np.nonzero(view_a.mask | view_b.mask)
+    verdict = (f"S = {result.relation.value}   votes A {result.votes_a_px} px, "
+               f"B {result.votes_b_px} px, overlap {result.overlap_px} px"
+               + ("" if result.conclusive else "   (inconclusive)"))
+    return _picture([draw_regions(image, view_a, view_b), draw_votes(image, result)], (view_a, view_b),
+                    (title + "   " if title else "") + verdict, scale, focus_padding_px, legend=True)
+
+
+def cannot_tell_picture(image: np.ndarray, view_a: ObjectView, view_b: ObjectView, reason: str,
+                        scale: int = 2, focus_padding_px: int | None = None) -> np.ndarray:
+    """A check that could not be judged (a region lost or out of view), side by side: the
+    regions where the check found them on the frame | the frame as the camera saw it, with the
+    reason — so that a region the tracker lost shows where it went. Either region may be empty.
+    focus_padding_px and the result as for check_picture (the whole frame when both are empty)."""
+    return _picture([draw_regions(image, view_a, view_b), image.copy()], (view_a, view_b), reason, scale,
+                    focus_padding_px, legend=False)
+
+
+def _picture(panels: list[np.ndarray], views: tuple[ObjectView, ObjectView], text: str, scale: int,
+             focus_padding_px: int | None, legend: bool) -> np.ndarray:
+    """The panels side by side (cropped to the views' regions grown by focus_padding_px, when
+    given and a region is not empty), ``scale`` times, over a band with ``text`` and the legend."""
+    union = views[0].mask | views[1].mask
+    if focus_padding_px is not None and union.any():
+        rows, cols = np.nonzero(union)
         top, left = max(rows.min() - focus_padding_px, 0), max(cols.min() - focus_padding_px, 0)
         bottom, right = rows.max() + focus_padding_px + 1, cols.max() + focus_padding_px + 1
         panels = [panel[top:bottom, left:right] for panel in panels]
     height, width = panels[0].shape[:2]
     panels = [cv2.resize(p, (width * scale, height * scale), interpolation=cv2.INTER_NEAREST)
               for p in panels]
-    band = np.full((54, max(2 * width * scale, 640), 3), 255, np.uint8)
-    verdict = (f"S = {result.relation.value}   votes A {result.votes_a_px} px, "
-               f"B {result.votes_b_px} px, overlap {result.overlap_px} px"
-               + ("" if result.conclusive else "   (inconclusive)"))
-    cv2.putText(band, (title + "   " if title else "") + verdict, (6, 18),
-                cv2.FONT_HERSHEY_SIMPLEX, 0.45, (0, 0, 0), 1, cv2.LINE_AA)
-    x = 6
-    for name, colour in zip(LEGEND, _LABEL_RGB.values()):
-        cv2.rectangle(band, (x, 30), (x + 12, 42), colour, -1)
-        cv2.rectangle(band, (x, 30), (x + 12, 42), (0, 0, 0), 1)
-        cv2.putText(band, name, (x + 16, 41), cv2.FONT_HERSHEY_SIMPLEX, 0.4, (0, 0, 0), 1,
-                    cv2.LINE_AA)
-        x += 24 + 8 * len(name)
+    band = np.full((54 if legend else 30, max(2 * width * scale, 640), 3), 255, np.uint8)
+    cv2.putText(band, text, (6, 18), cv2.FONT_HERSHEY_SIMPLEX, 0.45, (0, 0, 0), 1, cv2.LINE_AA)
+    if legend:
+        x = 6
+        for name, colour in zip(LEGEND, _LABEL_RGB.values()):
+            cv2.rectangle(band, (x, 30), (x + 12, 42), colour, -1)
+            cv2.rectangle(band, (x, 30), (x + 12, 42), (0, 0, 0), 1)
+            cv2.putText(band, name, (x + 16, 41), cv2.FONT_HERSHEY_SIMPLEX, 0.4, (0, 0, 0), 1,
+                        cv2.LINE_AA)
+            x += 24 + 8 * len(name)
     cv2.putText(panels[0], "A", (6, 20), cv2.FONT_HERSHEY_SIMPLEX, 0.6, CONTOUR_A_RGB, 2)
     cv2.putText(panels[0], "B", (26, 20), cv2.FONT_HERSHEY_SIMPLEX, 0.6, CONTOUR_B_RGB, 2)
     top = np.hstack(panels)

@@ -2,13 +2,16 @@
 check say it cannot tell, never a relation — a cut one unless the pair's other region covers
 it, a planar one whatever covers it."""
 
+from pathlib import Path
 from types import SimpleNamespace
 
+import cv2
 import numpy as np
 
 from executive.eye import LOST_MATCH_SHARE, Eye
 from executive.specs import DeltaSpec
 from perception.hierarchy import ObjectView, Relation
+from perception.overlay import CONTOUR_B_RGB
 from perception.tracker import TrackEstimate
 from tests.perception.synthetic import compose, flat_view, rectangle
 
@@ -37,10 +40,11 @@ class StillRegions:
         return None
 
 
-def eye_on(frame: np.ndarray, tracking: StillRegions, pairs: tuple[tuple[str, str], ...] = ()) -> Eye:
+def eye_on(frame: np.ndarray, tracking: StillRegions, pairs: tuple[tuple[str, str], ...] = (),
+           frames_dir: Path | None = None) -> Eye:
     """An eye whose camera always shows ``frame``, with no robot in it."""
     world = SimpleNamespace(camera=None, image_rgb=lambda: frame, robot_mask=lambda: np.zeros(frame.shape[:2], bool))
-    return Eye(world, None, tracking, pairs=pairs)  # type: ignore[arg-type]
+    return Eye(world, frames_dir, tracking, pairs=pairs)  # type: ignore[arg-type]
 
 
 class ScriptedTracking(StillRegions):
@@ -97,8 +101,8 @@ class KnockedPotTracking(StillRegions):
         return TrackEstimate(pose=np.eye(4), view=self.views[name], likelihood=likelihood, effective_particles=200.0)
 
 
-def check_lid(frame: np.ndarray, pot_likelihood: float):
-    eye = eye_on(frame, KnockedPotTracking(pot_likelihood), pairs=(("lid", "pot"),))
+def check_lid(frame: np.ndarray, pot_likelihood: float, frames_dir: Path | None = None):
+    eye = eye_on(frame, KnockedPotTracking(pot_likelihood), pairs=(("lid", "pot"),), frames_dir=frames_dir)
     eye.perceive()
     return eye.check_pair("lid", "pot", DeltaSpec(), "lid vs pot")
 
@@ -111,6 +115,14 @@ def test_a_planar_region_that_explains_nothing_where_it_shows_is_lost_though_the
     assert observation.relation is None
     assert observation.cannot_tell == "pot's region is lost (it explains 0.01 of the frame)"
     assert check_lid(compose(PAN, POT, LID_OVER_POT), pot_likelihood=0.6).relation is Relation.ONE_WAY_UP
+
+
+def test_the_picture_of_a_check_whose_region_is_lost_shows_where_that_region_stood(tmp_path):
+    """Not the bare frame: the pot's region outlined where the tracker left it, so that a run's
+    reader sees what the tracker followed."""
+    observation = check_lid(compose(PAN, LID_OVER_POT), pot_likelihood=0.01, frames_dir=tmp_path)
+    picture = cv2.cvtColor(cv2.imread(observation.frame_path), cv2.COLOR_BGR2RGB)
+    assert picture.shape[0] > PAN.mask.shape[0] and np.all(picture == CONTOUR_B_RGB, axis=-1).any()
 
 
 def test_a_mutual_goal_is_not_reached_on_a_strip_along_a_region_too_big_at_one_end():
