@@ -257,15 +257,21 @@ def _run(args: argparse.Namespace) -> int:
     """Exit 0 success, 1 failure, 128 + the signal's number when interrupted (130 SIGINT, 143 SIGTERM)."""
     from executive.loader import load_task
     from executive.runner import RunOptions, run_task
+    from skills.world import WorldBuildError
     signal.signal(signal.SIGTERM, _raise_stop)
     task = load_task(args.task, world=args.world)
     if args.perception:
         task = replace(task, perception=args.perception)
     out = args.out or Path("runs") / f"{task.name}-seed{args.seed}"
-    with _quiet_native_output():
-        result = run_task(task, RunOptions(seed=args.seed, out_dir=out, gui=args.gui,
-                                           recovery=not args.no_recovery, open_loop=args.open_loop,
-                                           world=args.world))
+    try:
+        with _quiet_native_output():
+            result = run_task(task, RunOptions(seed=args.seed, out_dir=out, gui=args.gui,
+                                               recovery=not args.no_recovery, open_loop=args.open_loop,
+                                               world=args.world))
+    except WorldBuildError as error:
+        scene = task.scene_spec.path if task.scene_spec is not None else task.scene
+        print(f"{scene}: cannot be built for seed {args.seed}: {error}", file=sys.stderr)
+        return EXIT_BAD_INPUT
     attempts = {record["step"]: record["attempt"] for record in result.attempts}
     print(f"{task.name}: tree {result.status} after {result.ticks} ticks, "
           f"{result.time_s:.1f} s simulated ({result.reason})")

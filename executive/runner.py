@@ -107,6 +107,7 @@ def run_task(task: TaskSpec, options: RunOptions) -> RunResult:
         world, evaluation, draws = build_world(scene, options.seed, options.fixed_draws, options.gui, options.world)
     except BaseException:
         log.close()
+        log.path.unlink()  # nothing ran: an empty file would pass for a run's log
         raise
     checks, attempts = [], []
     nodes: list[dict] = []

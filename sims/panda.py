@@ -115,6 +115,19 @@ class PandaArm:
         tool point [m], from two rays cast inwards from just inside the pads; None when either
         ray meets something else first or nothing (the object is not between the fingers, or is
         wider than they open: a ray that starts inside it sees nothing)."""
+        chord = self._chord_between_fingers(object_name)
+        return None if chord is None else chord[0]
+
+    def off_centre_world_m(self, object_name: str) -> np.ndarray | None:
+        """How far the middle of the object's chord between the open fingers lies from the tool
+        point, along their closing axis (3-vector, world frame [m]): where closing fingers, which
+        move together, would push it from; None as for width_between_fingers_m."""
+        chord = self._chord_between_fingers(object_name)
+        return None if chord is None else chord[1] * chord[2]
+
+    def _chord_between_fingers(self, object_name: str) -> tuple[float, float, np.ndarray] | None:
+        """The object's width along the closing axis through the tool point [m], its middle's
+        offset from the tool point along it [m], and the axis (world unit vector)."""
         body = self._resolve_body(object_name)
         position, orientation = pybullet.getLinkState(self.body_id, self.tool_link_index, computeForwardKinematics=True,
                                                       physicsClientId=self._client)[4:6]
@@ -126,7 +139,9 @@ class PandaArm:
         if any(hit[0] != body for hit in hits):
             return None
         (_, _, fraction_a, *_), (_, _, fraction_b, *_) = hits
-        return float(2 * reach - reach * (fraction_a + fraction_b))
+        # Ray a meets the object at reach (1 - fraction_a) along +closing, ray b as far along -closing.
+        width_m = 2 * reach - reach * (fraction_a + fraction_b)
+        return float(width_m), float(reach * (fraction_b - fraction_a) / 2), closing
 
     def close_on(self, object_name: str) -> bool:
         """Set-up only: open the fingers, then set them where the object between them stops

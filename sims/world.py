@@ -32,7 +32,7 @@ from skills.ik import solve_ik
 from skills.library import LibrarySkill, all_skills
 from skills.scene import GripSpec, ObjectSpec, Predicate, SceneSpec, nominal, resolve
 from skills.skill import Skill
-from skills.world import Knowledge, StartRegion
+from skills.world import Knowledge, StartRegion, WorldBuildError
 
 _RELATIONS = {"mutual": Relation.MUTUAL, "over": Relation.ONE_WAY_UP, "apart": Relation.INDEPENDENT}
 
@@ -301,7 +301,16 @@ def _put_in_hand(station: Station, hand: str, object_name: str, transform_object
     object_to_world = reached @ transform_object_to_tool
     pybullet.resetBasePositionAndOrientation(body, object_to_world[:3, 3], quaternion_xyzw(object_to_world[:3, :3]),
                                              physicsClientId=station.client_id)
-    if not arm.close_on(object_name) or not arm.grasp(object_name):
+    held = arm.close_on(object_name) and arm.grasp(object_name)
+    off_centre = None if held else arm.off_centre_world_m(object_name)
+    if off_centre is not None:
+        # Off the middle along the closing axis (a drawn offset_m across the fingers): the fingers
+        # close together and push it to the middle; set-up puts it there.
+        pybullet.resetBasePositionAndOrientation(body, object_to_world[:3, 3] - off_centre,
+                                                 quaternion_xyzw(object_to_world[:3, :3]),
+                                                 physicsClientId=station.client_id)
+        held = arm.close_on(object_name) and arm.grasp(object_name)
+    if not held:
         raise SceneBuildError(f"the {hand} hand's fingers do not close on the {object_name} where the scene has it "
                               f"held (held.anchor, held.position_m, held.rpy_deg): it must lie between them, at most "
                               f"8 cm across their closing axis (the tool's y); move or turn the grip")
@@ -319,5 +328,5 @@ def _colour_links(client: int, body: int, spec: ObjectSpec) -> None:
             pybullet.changeVisualShape(body, link, rgbaColor=rgba, physicsClientId=client)
 
 
-class SceneBuildError(Exception):
+class SceneBuildError(WorldBuildError):
     """A scene file that parses but cannot be built as written (a grip off its object)."""

@@ -109,7 +109,9 @@ class GripSpec:
     """How a hand holds an object at t = 0: the tool frame in the object's frame, at the part's
     named ``anchor`` (or the object's origin) plus ``position_m``, turned by ``rpy_deg``
     (default: the tool pointing down), plus ``offset_m`` and ``along_m`` (along the anchor's
-    axis: further up a handle) — how far off this trial's grip is, which the robot does not know."""
+    axis: further up a handle) — how far off this trial's grip is, which the robot does not know.
+    What of it lies across the fingers (the tool's y) the closing fingers take up where it would
+    leave one pad short of the object: it is held in their middle."""
 
     hand: str
     anchor: str | None = None

@@ -27,6 +27,11 @@ from skills.robot import Arm
 from skills.skill import Skill
 
 
+class WorldBuildError(Exception):
+    """A scene that parses but that a backend cannot build as written, for the seed's draws
+    (a grip off its object): a mistake in the scene file, said in its terms."""
+
+
 @dataclass
 class Knowledge:
     """What the robot knows and believes, world frame [m]; skills read it and update beliefs.

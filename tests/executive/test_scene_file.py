@@ -6,6 +6,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from executive.errors import TaskFileError
@@ -117,3 +118,25 @@ def test_a_scene_whose_hand_cannot_close_on_what_it_holds_is_refused_when_built(
     with pytest.raises(SceneBuildError, match="fingers do not close on the soap .* at most 8 cm across"):
         with scene_world(str(path), 0):
             pass
+
+
+def test_a_run_whose_scene_cannot_be_built_exits_2_naming_the_scene_and_seed_and_leaves_no_log(tmp_path):
+    old, new = UNGRASPABLE["a grip 8 cm above the soap"]
+    task = write(tmp_path, SCENE.replace(old, new))
+    out = tmp_path / "run"
+    result = subprocess.run([sys.executable, "-m", "executive", "run", str(task), "--seed", "4", "--out", str(out)],
+                            capture_output=True, text=True, timeout=120)
+    assert result.returncode == 2 and "Traceback" not in result.stderr
+    assert f"{tmp_path / 'soap_dish.yaml'}: cannot be built for seed 4: the right hand's fingers" in result.stderr
+    assert not (out / "tree.jsonl").exists()
+
+
+def test_a_grip_drawn_off_the_middle_across_the_fingers_is_held_in_the_middle(tmp_path, scene_world):
+    """Fingers that close together push what lies 3 mm off their middle to it (the soap's 6 cm
+    side across them: the tool's y is the object's -y, the tool pointing down)."""
+    path = tmp_path / "soap_dish.yaml"
+    path.write_text(SCENE.replace("held: {hand: right}", "held: {hand: right, offset_m: [0.0, 0.003, 0.0]}"))
+    with scene_world(str(path), 0) as (world, evaluation):
+        arm = world.station.arms["right"]
+        assert np.linalg.norm(arm.off_centre_world_m("soap")) < 1e-4
+        assert arm.pads_touch("soap")
