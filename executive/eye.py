@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from executive.specs import DeltaSpec
-from executive.tracking import RegionTracking
+from executive.tracking import RegionTracking, explains_nothing
 from perception.hierarchy import HierarchyParams, HierarchyResult, ObjectView, Relation, estimate_hierarchy
 from perception.misalignment import Plane, misalignment_m, pixel_to_plane_world, region_centroid_px
 from perception.overlay import cannot_tell_picture, check_picture, write_png
@@ -44,12 +44,6 @@ MUTUAL_GOAL_DEPTH_PX = 3
 TRACKING_HIERARCHY = replace(CHECK_HIERARCHY, palette_size=0, borrowed_tolerance=0.0)
 
 
-# A tracked region in sight whose best pose explains less than this of the frame is lost, not
-# followed (the lid left on the pot while the hand thought to hold it moved away; the pot
-# lifted with a lid stuck on it; the pot knocked over, the lid down where it stood) — whatever
-# covers the rest of it: the likelihood scores only what was in sight.
-LOST_LIKELIHOOD = 0.05
-SEEN_SHARE = 0.5
 HIDDEN_SHARE = 0.5
 # A region cut anew each frame (the egg) whose cut failed is lost when less than this share of its
 # stand-in shows the colour it is expected to show where it lies: in sight the egg shows 0.8-0.96
@@ -185,7 +179,7 @@ class Eye:
             return None
         estimate = self._track_estimate(region)
         stand_in_share = self.tracking.stand_in_share(region)
-        if estimate is not None and estimate.seen_share >= SEEN_SHARE and estimate.likelihood < LOST_LIKELIHOOD:
+        if estimate is not None and explains_nothing(estimate):
             return f"{region}'s region is lost (it explains {estimate.likelihood:.2f} of the frame)"
         if stand_in_share is None or stand_in_share >= LOST_MATCH_SHARE:
             return None

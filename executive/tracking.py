@@ -35,6 +35,12 @@ EXECUTIVE_TRACKER = TrackerParams(max_points=160)
 # the object is mostly out of sight, and the particles that stayed where it was taken from can
 # explain its absence there as "covered" (the notebook's region left on the tray it was taken off).
 RELEASE_PROPOSAL_SHARE = 0.5
+# A tracked region in sight whose best pose explains less than this of the frame is lost, not
+# followed (the lid left on the pot while the hand thought to hold it moved away; the pot
+# lifted with a lid stuck on it; the pot knocked over, the lid down where it stood) — whatever
+# covers the rest of it: the likelihood scores only what was in sight.
+LOST_LIKELIHOOD = 0.05
+SEEN_SHARE = 0.5
 # What no hand holds moves only when pushed: a twentieth of the noise keeps it from wandering
 # under what covers it (the pot under the lid: at a quarter it drifted 4 px in 14 s).
 RESTING_TRACKER = replace(EXECUTIVE_TRACKER, translation_sigma_m=(0.0001, 0.0001, 0.00003),
@@ -133,6 +139,7 @@ class RegionTracking:
         self._registered: dict[str, TrackEstimate] = {}
         self._sides_m: dict[str, float] = {}
         self._sides_at_start_px: dict[str, float] = {}
+        self._set_down_at: dict[str, np.ndarray] = {}  # region: its object's pose where a hand last let it go
         self._tool_poses = self._hand_poses()
         for name, (obj, _) in self.regions.items():
             start = world.start_region(name)
@@ -199,7 +206,13 @@ class RegionTracking:
                 motion = hands[obj] @ np.linalg.inv(self._tool_poses[obj])
             elif obj in self._tool_poses:  # let go since the last frame, where the hand was then
                 grip = self.world.knowledge.transforms_object_to_tool[obj]
-                tracker.propose(self._tool_poses[obj] @ grip, RELEASE_PROPOSAL_SHARE)
+                self._set_down_at[name] = self._tool_poses[obj] @ grip
+                tracker.propose(self._set_down_at[name], RELEASE_PROPOSAL_SHARE)
+            elif name in self._set_down_at and explains_nothing(tracker.estimate):
+                # The hand hid the object as it let go, and the image pruned the particles put
+                # where it set it down before it could show them right: they stay a hypothesis
+                # while the region is lost, for the frame that shows the object to take up.
+                tracker.propose(self._set_down_at[name], RELEASE_PROPOSAL_SHARE)
             tracker.step(image, motion, hidden.get(name))
         self._registered = {}
         for name, tracker in planar.items():
@@ -239,6 +252,12 @@ class RegionTracking:
         """(dx, dy) of each held region the deformable one lay on, since the last frame."""
         shifts = [carrier_shift_px(before[name], before[carrier], self.view(carrier).mask) for carrier in carriers]
         return [shift for shift in shifts if shift is not None]
+
+
+def explains_nothing(estimate: TrackEstimate) -> bool:
+    """Whether a planar region is lost: in sight (SEEN_SHARE of its particles had enough of its
+    boundary to judge) and its best pose explains less than LOST_LIKELIHOOD of the frame."""
+    return estimate.seen_share >= SEEN_SHARE and estimate.likelihood < LOST_LIKELIHOOD
 
 
 def sides_reach_px(camera, transform_object_to_world: np.ndarray, sides_m: float) -> float:
