@@ -3,10 +3,11 @@ into something of its colours keeps its last region instead; a planar region in 
 placed by the frame, one half hidden keeps the particle filter's estimate."""
 
 from dataclasses import dataclass, field, replace
+from types import SimpleNamespace
 
 import numpy as np
 
-from executive.tracking import REGISTERED_CENTRE_PX, DeformableRegion, RegionTracking, sides_reach_px
+from executive.tracking import REGISTERED_CENTRE_PX, DeformableRegion, RegionTracking, explains_nothing, sides_reach_px
 from perception.hierarchy import ObjectView
 from perception.misalignment import PinholeCamera
 from skills.world import StartRegion
@@ -149,3 +150,46 @@ def test_the_sides_reach_grows_off_the_camera_axis_and_is_nothing_for_a_sheet():
     assert sides_reach_px(DOWN, at_centre, 0.04) < 1e-6
     assert abs(sides_reach_px(DOWN, aside, 0.04) - 200.0 * (0.3 / 0.98 - 0.3 / 1.02)) < 1e-6
     assert sides_reach_px(DOWN, aside, 0.0) == 0.0
+
+
+class HandOverLid:
+    """An arm that holds the lid with its tool at the lid's origin until told it let go."""
+
+    def __init__(self) -> None:
+        self.holding: str | None = "lid"
+        self.kinematics = SimpleNamespace(transform_tool_to_world=lambda q: SimpleNamespace(homogeneous=np.eye(4)))
+
+    def held_object(self) -> str | None:
+        return self.holding
+
+    def joint_positions_rad(self) -> np.ndarray:
+        return np.zeros(7)
+
+
+@dataclass
+class LidInHand(LidOnTable):
+    """The lid's world, the lid held at t = 0 by a hand whose grip the robot knows."""
+
+    arms: dict = field(default_factory=lambda: {"right": HandOverLid()})
+    knowledge: SimpleNamespace = field(default_factory=lambda: SimpleNamespace(
+        transforms_object_to_tool={"lid": np.eye(4)}))
+
+
+def test_a_region_lost_after_its_hand_let_go_takes_up_where_the_hand_set_it_down_again():
+    """The hand hid the lid as it let go, and the image pruned the particles put where it set it
+    down (scripted: every particle 10 cm aside): the region is lost, and where the hand set the
+    lid down comes back as a hypothesis, which the frame showing the lid there takes up."""
+    world = LidInHand()
+    tracking = RegionTracking(world, ["lid"], (), np.random.default_rng(0))
+    lid = frame_with_lid((99.5, 79.5))
+    tracking.step(lid, {})
+    world.arms["right"].holding = None
+    tracking.step(lid, {})  # let go: half the particles where the hand set it down
+    tracker = tracking.followers["lid"]
+    tracker.particles[:, 0, 3] += 0.1
+    tracking.step(lid, {})
+    assert explains_nothing(tracker.estimate)
+    for _ in range(3):
+        tracking.step(lid, {})
+    assert not explains_nothing(tracker.estimate)
+    assert np.linalg.norm(tracker.estimate.pose[:2, 3]) < 2 * MM_PER_PX * 1e-3
