@@ -15,9 +15,11 @@ from executive.templates import OPS_DIRECTORY, load_op_template, load_op_templat
 from perception.hierarchy import Relation
 
 TREES = Path(__file__).resolve().parents[2] / "trees"
-# The shipped tasks, and the README's examples of where the method stops (docs/examples/limits).
-LIMITS = TREES.parent / "docs" / "examples" / "limits"
-TASKS = sorted((TREES / "tasks").glob("*.yaml")) + sorted(LIMITS.glob("*_on_*.yaml"))
+# The shipped tasks, and the README's examples of a new user's tasks (docs/examples/new_user) and of
+# where the method stops (docs/examples/limits).
+EXAMPLES = TREES.parent / "docs" / "examples"
+TASKS = sorted((TREES / "tasks").glob("*.yaml")) + sorted((EXAMPLES / "new_user").glob("*_on_*.yaml")) \
+    + sorted((EXAMPLES / "limits").glob("*_on_*.yaml"))
 
 
 def test_the_eight_operations_load_once_each():
