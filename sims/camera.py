@@ -51,12 +51,15 @@ class CameraSpec:
                                                    self.near_m, self.far_m)
 
     def pinhole(self) -> PinholeCamera:
-        """The same camera as a pinhole model, OpenCV frame; pixel (0, 0) is the top-left centre."""
+        """The same camera as a pinhole model, OpenCV frame; pixel (0, 0) is the top-left centre.
+        The principal point is TinyRenderer's, as its renders show it: half a pixel right of and
+        half a pixel above the image's middle, ((W − 1)/2, (H − 1)/2) — its raster is not centred
+        on the frustum (tests/sims/test_camera.py: a turned box's outline to within 0.1 px)."""
         focal_px = 0.5 * self.height_px / np.tan(np.radians(self.fov_vertical_deg) / 2.0)
         transform_world_to_opengl = np.asarray(self.view_matrix(), dtype=float).reshape(4, 4).T
         transform_camera_to_world = np.linalg.inv(transform_world_to_opengl) @ _OPENGL_TO_OPENCV
-        return PinholeCamera(fx_px=focal_px, fy_px=focal_px, cx_px=(self.width_px - 1) / 2.0,
-                             cy_px=(self.height_px - 1) / 2.0,
+        return PinholeCamera(fx_px=focal_px, fy_px=focal_px, cx_px=self.width_px / 2.0,
+                             cy_px=self.height_px / 2.0 - 1.0,
                              transform_camera_to_world=transform_camera_to_world)
 
 

@@ -1,10 +1,12 @@
 """The head camera: its pinhole model agrees with PyBullet's renders."""
 
+import cv2
 import numpy as np
 import pybullet
 import pytest
 
 from perception.misalignment import Plane, pixel_to_plane_world, region_centroid_px
+from perception.tracker import project
 from sims.camera import CameraSpec, render, render_alone
 from sims.parts import add_compound, cylinder
 
@@ -31,6 +33,30 @@ def test_box_centroid_back_projects_to_its_world_position(client):
     point = pixel_to_plane_world(CAMERA.pinhole(), region_centroid_px(frame.body_id == box), table)
     metres_per_px = 0.7 / CAMERA.pinhole().fy_px
     np.testing.assert_allclose(point[:2], [0.08, 0.05], atol=metres_per_px)
+
+
+@pytest.mark.parametrize("size_px", [(160, 120), (320, 240), (321, 241)])
+def test_a_turned_boxs_outline_is_where_the_pinhole_projects_it(client, size_px):
+    """Every pixel whose centre the projected box covers, and no other: the principal point is
+    where TinyRenderer's raster has it (at ((W − 1)/2, (H − 1)/2) the outline sat 0.5 px left of
+    and 0.5 px below the render's, at every size). Turned, so that its edges cross pixels at every
+    fraction and half a pixel shows."""
+    camera = CameraSpec(width_px=size_px[0], height_px=size_px[1], eye_world=(0.05, -0.1, 0.7))
+    half_extents = np.array([0.05, 0.03, 0.02])
+    for position, yaw_rad in (((0.0, 0.0, 0.02), 0.4), ((0.15, 0.1, 0.02), 0.9), ((-0.12, -0.08, 0.05), 2.0)):
+        orientation_xyzw = pybullet.getQuaternionFromEuler((0.0, 0.0, yaw_rad))
+        visual = pybullet.createVisualShape(pybullet.GEOM_BOX, halfExtents=half_extents, physicsClientId=client)
+        box = pybullet.createMultiBody(0.0, -1, visual, position, orientation_xyzw, physicsClientId=client)
+        rendered = render(client, camera).body_id == box
+        pybullet.removeBody(box, physicsClientId=client)
+        rotation = np.array(pybullet.getMatrixFromQuaternion(orientation_xyzw)).reshape(3, 3)
+        corners = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)]) * half_extents
+        pixels = project(camera.pinhole(), corners @ rotation.T + position)
+        hull = cv2.convexHull(pixels.astype(np.float32)).reshape(-1, 2)
+        inside = np.array([cv2.pointPolygonTest(hull, (float(u), float(v)), True)
+                           for v, u in np.ndindex(rendered.shape)]).reshape(rendered.shape)
+        assert not np.any(rendered & (inside < -0.1)) and not np.any(~rendered & (inside > 0.1))
+        assert rendered.sum() > 50
 
 
 def test_segmentation_separates_bodies_and_links(client):
