@@ -49,12 +49,12 @@ RESTING_TRACKER = replace(EXECUTIVE_TRACKER, translation_sigma_m=(0.0001, 0.0001
 # (perception.registration): a third of a pixel, three times the worst of fifty noisy discs
 # (tests/perception/test_registration.py) — a render's shading and a lid's tilt are not in those.
 REGISTERED_CENTRE_PX = 0.35
-# The frame places a region by its colours only if its sides show less than this in the frame
-# [px], where it was taken at t = 0 and where it is: the outline taken at t = 0 carries the
-# sides seen from there, and where a solid is set down others show — a 2.4 cm soap bar's sides
-# reached 2 px in its hand at t = 0, and its registered region on the dish sat 0.5-0.75 px off
-# the bar, the particles' 0.1-0.3 px (δ off the rendered regions' by 2.2 mm at the median,
-# 0.8 mm without).
+# A solid whose sides show this much or more in the frame it was taken in at t = 0 [px] is
+# drawn from its hull (perception.tracker), not carried as its outline then: that outline
+# carries the sides seen from there, and where the solid is set down others show — a 9 cm can's
+# side showed 8 px in its hand, and carried flat onto the coaster its region reached past it into
+# the coaster (the check read `mutual`), and a 2.4 cm soap bar's region, placed by its colours,
+# sat 0.5-0.75 px off the bar. A sheet's sides show a tenth of a pixel.
 SIDES_SHOW_PX = 0.5
 
 
@@ -137,20 +137,18 @@ class RegionTracking:
         self.followers: dict[str, PlanarTracker | DeformableRegion] = {}
         self._reference_colours: dict[str, np.ndarray] = {}
         self._registered: dict[str, TrackEstimate] = {}
-        self._sides_m: dict[str, float] = {}
-        self._sides_at_start_px: dict[str, float] = {}
         self._set_down_at: dict[str, np.ndarray] = {}  # region: its object's pose where a hand last let it go
         self._tool_poses = self._hand_poses()
         for name, (obj, _) in self.regions.items():
             start = world.start_region(name)
-            self._sides_m[name] = start.sides_m
-            self._sides_at_start_px[name] = sides_reach_px(world.camera, start.transform_object_to_world, start.sides_m)
             if obj in deformable:
                 self.followers[name] = DeformableRegion(start.view)
             else:
                 params = EXECUTIVE_TRACKER if obj in self._tool_poses else RESTING_TRACKER
+                sides_px = sides_reach_px(world.camera, start.transform_object_to_world, start.sides_m)
+                hull = start.hull_object_m if sides_px >= SIDES_SHOW_PX else None
                 self.followers[name] = PlanarTracker(world.camera, start.view, start.transform_object_to_world, rng,
-                                                     params)
+                                                     params, hull)
                 self._reference_colours[name] = reference_colours(start.view.appearance, start.view.mask)
 
     def _hand_poses(self) -> dict[str, np.ndarray]:
@@ -213,6 +211,8 @@ class RegionTracking:
                 # where it set it down before it could show them right: they stay a hypothesis
                 # while the region is lost, for the frame that shows the object to take up.
                 tracker.propose(self._set_down_at[name], RELEASE_PROPOSAL_SHARE)
+            if tracker.drawn_from_hull and obj not in hands:
+                tracker.rest_at_height_of(self._set_down_at.get(name, tracker.initial_pose))
             tracker.step(image, motion, hidden.get(name))
         self._registered = {}
         for name, tracker in planar.items():
@@ -229,13 +229,15 @@ class RegionTracking:
                   robot_mask: np.ndarray | None) -> TrackEstimate | None:
         """The tracker's estimate moved in its object's plane by the shift at which the frame
         shows the region (perception.registration), its spread REGISTERED_CENTRE_PX there;
-        None where the frame does not place it, or where the object's sides reach SIDES_SHOW_PX
-        (sides_reach_px) where it was at t = 0 or where it is. The particles are left as they are."""
+        None where the frame does not place it. A solid drawn from its hull is placed by its outline,
+        one colour against what is around it. The particles are left as they are."""
         estimate = tracker.estimate
-        sides_now_px = sides_reach_px(tracker.camera, estimate.pose, self._sides_m[name])
-        if max(self._sides_at_start_px[name], sides_now_px) >= SIDES_SHOW_PX:
-            return None
-        registration = register(image, estimate.view, self._reference_colours[name], excluded=robot_mask)
+        colours = self._reference_colours[name]
+        if tracker.drawn_from_hull:
+            # A solid's shades fall where its faces turn to the light now, not where its template
+            # had them: it is placed by its outline, one colour against what is around it.
+            colours = np.median(estimate.view.appearance[estimate.view.mask].astype(np.float32), axis=0)[None]
+        registration = register(image, estimate.view, colours, excluded=robot_mask)
         if registration is None:
             return None
         centre = region_centroid_px(estimate.view.mask)

@@ -35,6 +35,14 @@ plane induces between T0 and T, seen through the pinhole camera.
                         where it fell at the last estimate (the hidden part moving with the object:
                         a file sliding under the sheet hides more of itself each frame).
 
+A convex solid whose sides show (a can standing in a hand, then on a coaster) is not planar:
+its outline at t = 0 carries the sides seen from there, and carried flat to where it stands it
+reaches past it. Given its hull (points in its frame whose projections' hull is its outline),
+its region at pose T is that hull projected, its colours the template's carried by the plane's
+homography and filled out to the hull from the nearest carried pixel, and its boundary and band
+samples are taken anew from that region at each estimate (they are valid for the poses near it,
+where the particles are).
+
 Everything is numpy and OpenCV on arrays; randomness comes from the Generator passed in.
 """
 
@@ -117,6 +125,14 @@ def _rotation(axis_angle: np.ndarray) -> np.ndarray:
     return np.eye(3) + np.sin(angle) * skew + (1 - np.cos(angle)) * skew @ skew
 
 
+def _yaw_rotation(yaw_rad) -> np.ndarray:
+    """Rotations (…x3x3) about the world's vertical by ``yaw_rad`` (scalar or …)."""
+    yaw_rad = np.asarray(yaw_rad, float)
+    c, s = np.cos(yaw_rad), np.sin(yaw_rad)
+    zero, one = np.zeros_like(c), np.ones_like(c)
+    return np.stack([np.stack([c, -s, zero], -1), np.stack([s, c, zero], -1), np.stack([zero, zero, one], -1)], -2)
+
+
 def _axis_angle(rotation: np.ndarray) -> np.ndarray:
     """The axis-angle vector (3,) of a rotation matrix turning less than π (one frame's turn of a
     hand): the inverse of ``_rotation``."""
@@ -151,28 +167,28 @@ def back_project_to_plane(camera: PinholeCamera, pixels: np.ndarray, plane_to_wo
 
 
 class PlanarTracker:
-    """Tracks one planar object. ``initial`` is its template at t = 0 (region and colours from
-    an unoccluded view) and ``initial_pose`` its pose then (4x4, object to world; the plane is
-    the object frame's z = 0, through the visible face)."""
+    """Tracks one planar object, or a convex solid. ``initial`` is its template at t = 0 (region
+    and colours from an unoccluded view) and ``initial_pose`` its pose then (4x4, object to
+    world; the plane is the object frame's z = 0, through the visible face); ``hull_object_m``:
+    a solid's hull points in its frame (Nx3 [m]) — its region is then drawn from them (above)."""
 
     def __init__(self, camera: PinholeCamera, initial: ObjectView, initial_pose: np.ndarray,
-                 rng: np.random.Generator, params: TrackerParams = TrackerParams()) -> None:
+                 rng: np.random.Generator, params: TrackerParams = TrackerParams(),
+                 hull_object_m: np.ndarray | None = None) -> None:
         if not initial.mask.any():
             raise ValueError("initial.mask is empty: a tracker needs the object's region at t = 0")
+        if hull_object_m is not None and (np.ndim(hull_object_m) != 2 or np.shape(hull_object_m)[1] != 3
+                                          or len(hull_object_m) < 3):
+            raise ValueError(f"hull_object_m is Nx3 points, N >= 3; got shape {np.shape(hull_object_m)}")
         self.camera, self.params, self.rng = camera, params, rng
         self._world_to_camera = np.linalg.inv(camera.transform_camera_to_world)
         self.template = initial
         self.initial_pose = np.asarray(initial_pose, float)
+        self._hull = None if hull_object_m is None else np.asarray(hull_object_m, float)
         self.particles = np.repeat(self.initial_pose[None], params.particles, axis=0)
         self.follow_share = np.ones(params.particles)
         self.weights = np.full(params.particles, 1.0 / params.particles)
-        mask_u8 = initial.mask.astype(np.uint8)
-        boundary_px, inner_px, outer_px = _band_samples(mask_u8, params.band_px, params.max_points)
-        to_object = np.linalg.inv(self.initial_pose)
-        self._points = {name: (back_project_to_plane(camera, px.astype(float), self.initial_pose)
-                               @ to_object[:3, :3].T + to_object[:3, 3])
-                        for name, px in (("boundary", boundary_px), ("inner", inner_px), ("outer", outer_px))}
-        self._colours = initial.appearance[inner_px[:, 1], inner_px[:, 0]].astype(np.float32)
+        self._take_samples(initial, self.initial_pose)
         # Outside the region the target's colour is judged against its median colour.
         self._typical_colour = np.median(initial.appearance[initial.mask].astype(np.float32), axis=0)
         self._tolerance: float | None = None  # set from the first frame's surroundings
@@ -180,6 +196,7 @@ class PlanarTracker:
         corners = np.array([[cols.min(), rows.min()], [cols.max(), rows.min()], [cols.max(), rows.max()],
                             [cols.min(), rows.max()]], float)
         self._corners_px = corners.astype(np.float32)
+        to_object = np.linalg.inv(self.initial_pose)
         self._corners_object = back_project_to_plane(camera, corners, self.initial_pose) @ to_object[:3, :3].T \
             + to_object[:3, 3]
         self.estimate = self._estimate_view(self.initial_pose, 1.0)
@@ -208,6 +225,8 @@ class PlanarTracker:
         spread = np.sqrt(self.weights @ offsets ** 2)
         self._resample()
         self.estimate = self._estimate_view(mean, best, effective, spread, float(np.mean(seen)))
+        if self._hull is not None:
+            self._take_samples(self.estimate.view, mean)
         return self.estimate
 
     def propose(self, pose: np.ndarray, share: float) -> None:
@@ -221,11 +240,41 @@ class PlanarTracker:
         self.particles[chosen] = np.asarray(pose, float)
         self.follow_share[chosen] = 1.0
 
+    def rest_at_height_of(self, pose: np.ndarray) -> None:
+        """Give every particle the height and tilt of ``pose`` (4x4, object to world), each
+        keeping its position across the table and its turn about the vertical: a solid no hand
+        holds rests as it was set down, and a camera looking down cannot see its height — its
+        outline only grows a little nearer the camera, and particles drifted up 5 cm scored as
+        well as those where the hand set it down (a 1.2 cm box on a coaster, seed 9)."""
+        pose = np.asarray(pose, float)
+        rest_yaw = np.arctan2(pose[1, 0], pose[0, 0])
+        tilt = _yaw_rotation(-rest_yaw) @ pose[:3, :3]
+        yaws = np.arctan2(self.particles[:, 1, 0], self.particles[:, 0, 0])
+        self.particles[:, :3, :3] = _yaw_rotation(yaws) @ tilt
+        self.particles[:, 2, 3] = pose[2, 3]
+
+    @property
+    def drawn_from_hull(self) -> bool:
+        """Whether the region is a solid's, drawn from its hull."""
+        return self._hull is not None
+
     def view_at(self, pose: np.ndarray) -> ObjectView:
-        """The template carried to ``pose`` (4x4, object to world): its amodal mask and colours."""
+        """The region at ``pose`` (4x4, object to world), its amodal mask and colours: the
+        template carried there, or the solid's hull drawn there."""
         return self._estimate_view(pose, self.estimate.likelihood).view
 
     # --- internals -----------------------------------------------------------------------------
+    def _take_samples(self, view: ObjectView, pose: np.ndarray) -> None:
+        """The boundary, inner and outer band samples of ``view`` (seen at ``pose``), in the
+        object's frame on its plane, and the colours the inner ones should show."""
+        boundary_px, inner_px, outer_px = _band_samples(view.mask.astype(np.uint8), self.params.band_px,
+                                                        self.params.max_points)
+        to_object = np.linalg.inv(pose)
+        self._points = {name: (back_project_to_plane(self.camera, px.astype(float), pose)
+                               @ to_object[:3, :3].T + to_object[:3, 3])
+                        for name, px in (("boundary", boundary_px), ("inner", inner_px), ("outer", outer_px))}
+        self._colours = view.appearance[inner_px[:, 1], inner_px[:, 0]].astype(np.float32)
+
     def _colour_tolerance(self, image: np.ndarray) -> float:
         """L1 within which a pixel has the target's colour: the set tolerance, or half the distance
         from the target's median colour to its surroundings' where those are nearer than it (at
@@ -341,6 +390,11 @@ class PlanarTracker:
                                    flags=cv2.INTER_NEAREST) > 0
         appearance = cv2.warpPerspective(self.template.appearance, homography, (width, height),
                                          flags=cv2.INTER_NEAREST)
+        if self._hull is not None:
+            outline = project(self.camera, self._hull @ pose[:3, :3].T + pose[:3, 3])
+            hull_mask = _hull_mask(outline, (height, width))
+            appearance = _filled_from_nearest(appearance, mask, hull_mask, self._typical_colour)
+            mask = hull_mask
         return TrackEstimate(pose=pose, view=ObjectView(mask=mask, appearance=appearance),
                              likelihood=likelihood,
                              effective_particles=float(self.params.particles if effective is None else effective),
@@ -363,6 +417,47 @@ def _band_samples(mask_u8: np.ndarray, band_px: int, max_points: int) -> tuple[n
             points = points[np.linspace(0, len(points) - 1, max_points).astype(int)]
         samples.append(points)
     return tuple(samples)
+
+
+def _hull_mask(points_px: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
+    """HxW bool: the pixels whose centres (integer u, v) lie inside the convex hull of the
+    points (Nx2, u v) — as a renderer's raster covers them; a drawn polygon would also take every
+    pixel its outline touches, half a pixel all round (a can's region 8 % too large)."""
+    height, width = shape
+    mask = np.zeros(shape, bool)
+    corners = cv2.convexHull(np.asarray(points_px, np.float32)).reshape(-1, 2).astype(float)
+    low = np.maximum(np.ceil(corners.min(0)).astype(int), 0)
+    high = np.minimum(np.floor(corners.max(0)).astype(int), [width - 1, height - 1])
+    if len(corners) < 3 or np.any(high < low):
+        return mask
+    u, v = np.meshgrid(np.arange(low[0], high[0] + 1), np.arange(low[1], high[1] + 1))
+    following = np.roll(corners, -1, axis=0)
+    edges = following - corners
+    # Twice the signed area: which side of each edge is inside.
+    orientation = np.sign(np.sum(corners[:, 0] * following[:, 1] - following[:, 0] * corners[:, 1]))
+    cross = edges[:, 0, None, None] * (v[None] - corners[:, 1, None, None]) \
+        - edges[:, 1, None, None] * (u[None] - corners[:, 0, None, None])
+    mask[low[1]:high[1] + 1, low[0]:high[0] + 1] = np.all(orientation * cross >= 0.0, axis=0)
+    return mask
+
+
+def _filled_from_nearest(appearance: np.ndarray, known: np.ndarray, region: np.ndarray,
+                         fallback_rgb: np.ndarray) -> np.ndarray:
+    """``appearance`` (HxWx3) within ``region``: its own colour where ``known``, elsewhere the
+    nearest known pixel's (a solid's side the template did not show from where it was taken),
+    ``fallback_rgb`` all over where no known pixel is in it; black outside the region."""
+    known = known & region
+    filled = np.zeros_like(appearance)
+    if not known.any():
+        filled[region] = np.asarray(fallback_rgb).astype(appearance.dtype)
+        return filled
+    # Each pixel's label is its nearest zero pixel's, counted in row-major order from 1.
+    _, labels = cv2.distanceTransformWithLabels((~known).astype(np.uint8), cv2.DIST_L2, 5,
+                                                labelType=cv2.DIST_LABEL_PIXEL)
+    rows, cols = np.nonzero(known)
+    nearest = labels[region] - 1
+    filled[region] = appearance[rows[nearest], cols[nearest]]
+    return filled
 
 
 def _mean_pose(poses: np.ndarray, weights: np.ndarray) -> np.ndarray:

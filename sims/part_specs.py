@@ -221,20 +221,29 @@ def lid_knob(spec: LidSpec) -> Anchor:
     return np.array([0.0, 0.0, spec.knob_height_m]), np.array([0.0, 0.0, 1.0])
 
 
-def box_height_m(spec: BoxSpec) -> float:
-    return 2.0 * float(spec.half_extents_m[2])
+CYLINDER_HULL_POINTS = 32  # around each rim: the polygon's sides fall 0.5 % of the radius inside the circle
 
 
-def cylinder_height_m(spec: CylinderSpec) -> float:
-    return float(spec.height_m)
+def box_hull_m(spec: BoxSpec) -> np.ndarray:
+    """The box's eight corners in its frame (its centre) [m]."""
+    signs = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float)
+    return signs * np.asarray(spec.half_extents_m, float)
+
+
+def cylinder_hull_m(spec: CylinderSpec) -> np.ndarray:
+    """Points around the bottom rim (z = 0, its frame) and the top rim (z = height) [m]."""
+    angles = np.linspace(0.0, 2.0 * np.pi, CYLINDER_HULL_POINTS, endpoint=False)
+    rim = np.stack([spec.radius_m * np.cos(angles), spec.radius_m * np.sin(angles)], -1)
+    return np.concatenate([np.column_stack([rim, np.full(len(rim), height)]) for height in (0.0, spec.height_m)])
 
 
 @dataclass(frozen=True)
 class PartType:
     """A part kind: its spec's dataclass, what its pose places, its anchors (name → the anchor
     from its spec: position in the part's frame and the axis a grip slides along), the fields
-    that name files, how tall the sides of a solid kind stand along its frame's z
-    (``sides_m(spec)`` [m]; None: not known, as for a pan's, or none), and — for a kind from a
+    that name files, a convex solid kind's hull (``hull_m(spec)``: points in the part's frame,
+    Nx3 [m], whose projections' hull is its outline from anywhere; None: not known, or not
+    convex, as a pan's), and — for a kind from a
     package — ``build(client, spec, position, orientation_xyzw) → body id`` (the built-in kinds'
     builders are sims.parts.BUILDERS). A package's builder imports PyBullet inside itself, so
     scene files validate without it."""
@@ -244,7 +253,7 @@ class PartType:
     anchors: dict[str, Callable] = field(default_factory=dict)
     files: tuple[str, ...] = ()
     build: Callable[..., int] | None = None
-    sides_m: Callable[..., float] | None = None
+    hull_m: Callable[..., np.ndarray] | None = None
 
     def kind(self, name: str) -> PartKind:
         return PartKind(name, self.summary, {each.name: each.default for each in fields(self.spec)},
@@ -252,11 +261,11 @@ class PartType:
 
 
 PART_TYPES: dict[str, PartType] = {
-    "box": PartType(BoxSpec, "a box; frame at its centre; mass 0 fixes it", sides_m=box_height_m),
-    "sheet": PartType(BoxSpec, "a thin box: give half_extents_m with a small z", sides_m=box_height_m),
+    "box": PartType(BoxSpec, "a box; frame at its centre; mass 0 fixes it", hull_m=box_hull_m),
+    "sheet": PartType(BoxSpec, "a thin box: give half_extents_m with a small z", hull_m=box_hull_m),
     "cylinder": PartType(CylinderSpec, "a cylinder along z; frame at its bottom centre; mass 0 fixes it",
-                         sides_m=cylinder_height_m),
-    "disc": PartType(CylinderSpec, "a short cylinder; frame at its bottom centre", sides_m=cylinder_height_m),
+                         hull_m=cylinder_hull_m),
+    "disc": PartType(CylinderSpec, "a short cylinder; frame at its bottom centre", hull_m=cylinder_hull_m),
     "tray": PartType(TraySpec, "a flat tray with a low rim; frame at its bottom centre; mass 0 fixes it"),
     "pan": PartType(PanSpec, "a pan or a pot; frame at its bottom's underside centre, handle along +y",
                     {"handle_end": pan_handle_end}),

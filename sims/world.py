@@ -116,12 +116,12 @@ class PyBulletWorld:
         nominal_positions: dict[str, np.ndarray | None] = {}
         poses: dict[str, np.ndarray] = {}
         parts = {}
-        self._sides_m: dict[str, float] = {}
+        self._hulls_m: dict[str, np.ndarray | None] = {}
         for spec in scene.objects:
             part = part_spec(spec, draws, scene)
             parts[spec.name] = part
-            sides = part_type(spec.part).sides_m
-            self._sides_m[spec.name] = 0.0 if sides is None else sides(part)
+            hull = part_type(spec.part).hull_m
+            self._hulls_m[spec.name] = None if hull is None else hull(part)
             pose = spec.pose
             position = np.asarray(resolve(pose.position_m, draws), float)
             known: np.ndarray | None = nominal(pose.position_m)  # type: ignore[assignment]  # a list: an array
@@ -187,7 +187,7 @@ class PyBulletWorld:
             obj, links = self.regions[region]
             self._start_regions[region] = StartRegion(self.station.oracle_template(obj, links),
                                                       self.station.transform_object_to_world(obj),
-                                                      self._sides_m[obj])
+                                                      self._hulls_m.get(obj))
         return self._start_regions[region]
 
     def robot_mask(self) -> np.ndarray:

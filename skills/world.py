@@ -71,12 +71,18 @@ class Knowledge:
 @dataclass(frozen=True)
 class StartRegion:
     """A region as given at t = 0: its view and its object's pose then (4x4, object to world);
-    sides_m: how tall the sides it may show stand along its frame's z [m] (a box's height; 0 for
-    a sheet, and for a shape whose sides are not known)."""
+    hull_object_m: for a convex solid, points in its frame whose projections' hull is its
+    outline from anywhere (Nx3 [m]: a box's corners, a cylinder's rims; None for a shape not
+    known so)."""
 
     view: ObjectView
     transform_object_to_world: np.ndarray
-    sides_m: float = 0.0
+    hull_object_m: np.ndarray | None = None
+
+    @property
+    def sides_m(self) -> float:
+        """How tall the solid's sides stand along its frame's z [m] (0 for a shape not known)."""
+        return 0.0 if self.hull_object_m is None else float(np.ptp(self.hull_object_m[:, 2]))
 
 
 class World(Protocol):

@@ -1,15 +1,18 @@
 """The executive's region followers on synthetic frames: a deformable region whose cut leaks
 into something of its colours keeps its last region instead; a planar region in full view is
-placed by the frame, one half hidden keeps the particle filter's estimate."""
+placed by the frame, one half hidden keeps the particle filter's estimate; a solid whose sides
+show is drawn from its hull and placed by its outline."""
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from types import SimpleNamespace
 
+import cv2
 import numpy as np
 
 from executive.tracking import REGISTERED_CENTRE_PX, DeformableRegion, RegionTracking, explains_nothing, sides_reach_px
 from perception.hierarchy import ObjectView
 from perception.misalignment import PinholeCamera
+from perception.tracker import project
 from skills.world import StartRegion
 
 PAN_RGB, EGG_RGB = (40, 40, 45), (235, 235, 225)
@@ -123,23 +126,65 @@ def test_a_region_half_under_a_hand_keeps_the_particle_filters_estimate():
     assert tracking.planar_estimate("lid") is tracking.followers["lid"].estimate
 
 
+BOX_HALF_M = 0.05
+BOX_CORNERS_M = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float) * BOX_HALF_M
+TOP_RGB, SIDE_RGB = (200, 40, 40), (140, 30, 30)
+
+
+def standing_box(x_m: float) -> np.ndarray:
+    """A 10 cm cube's pose standing on the table at x [m] (its frame at its centre), turned 0.3
+    rad: a slanted edge crosses pixels at every fraction, so the frame shows a shift below one."""
+    transform = np.eye(4)
+    transform[:3, :3] = [[np.cos(0.3), -np.sin(0.3), 0], [np.sin(0.3), np.cos(0.3), 0], [0, 0, 1]]
+    transform[:3, 3] = (x_m, 0.0, BOX_HALF_M)
+    return transform
+
+
+def frame_with_box(transform: np.ndarray, top_rgb=TOP_RGB, side_rgb=SIDE_RGB) -> tuple[np.ndarray, np.ndarray]:
+    """The frame and the box's silhouette: its top and the side it turns to the camera, each
+    pixel showing what covers most of it (drawn at 8x and counted, as a render's samples)."""
+    scale = 8
+    pixels = project(DOWN, BOX_CORNERS_M @ transform[:3, :3].T + transform[:3, 3])
+    fine = np.zeros((160 * scale, 200 * scale), np.uint8)
+    for corners, label in ((pixels, 1), (pixels[BOX_CORNERS_M[:, 2] > 0], 2)):
+        # A pixel's centre is its integer (u, v): at 8x it covers the fine pixels within half of it.
+        hull = cv2.convexHull(np.rint((corners + 0.5) * scale - 0.5).astype(np.int32))
+        cv2.fillConvexPoly(fine, hull, label)
+    cover = np.stack([cv2.resize((fine == label).astype(np.float32), (200, 160), interpolation=cv2.INTER_AREA)
+                      for label in range(3)], -1)
+    shown = cover.argmax(-1)
+    image = np.array([TABLE_RGB, side_rgb, top_rgb], np.uint8)[shown]
+    return image, shown > 0
+
+
 @dataclass
-class BoxOnTable(LidOnTable):
-    """The lid's world, its region given as a box's whose sides stand 4 cm, 0.3 m off the
-    camera's axis: they show beside its top (2.4 px)."""
+class BoxStanding(LidOnTable):
+    """A world of one resting 10 cm cube 0.3 m off DOWN's axis: its side shows 6 px beside its
+    top. Its region is named "lid" for LidOnTable's regions."""
 
     def start_region(self, name):
-        aside = np.eye(4)
-        aside[0, 3] = 0.3
-        return replace(super().start_region(name), transform_object_to_world=aside, sides_m=0.04)
+        image, mask = frame_with_box(standing_box(0.3))
+        return StartRegion(ObjectView(mask=mask, appearance=image), standing_box(0.3), BOX_CORNERS_M)
 
 
-def test_a_solid_whose_sides_show_is_left_to_the_particles_not_placed_by_its_colours():
-    """The outline taken at t = 0 carries the sides seen from there; where the solid lies now
-    others show, and its colours would pull the region off it."""
-    tracking = RegionTracking(BoxOnTable(), ["lid"], (), np.random.default_rng(0))
-    tracking.step(frame_with_lid((99.9, 79.5)), {})
-    assert tracking.planar_estimate("lid") is tracking.followers["lid"].estimate
+def test_a_solid_whose_sides_show_is_drawn_from_its_hull_and_placed_by_its_outline_where_its_shades_moved():
+    """The box lies 0.4 px (2 mm) right of where it was taken, its top and side shaded the other
+    way round (as where its faces turn to the light otherwise): its region is the hull drawn at
+    the estimate, placed on the frame by its outline against the table, not by which shade lies
+    where."""
+    tracking = RegionTracking(BoxStanding(), ["lid"], (), np.random.default_rng(0))
+    image, silhouette = frame_with_box(standing_box(0.302), top_rgb=SIDE_RGB, side_rgb=TOP_RGB)
+    tracking.step(image, {})
+    estimate = tracking.planar_estimate("lid")
+    assert tracking.followers["lid"].drawn_from_hull and estimate is not tracking.followers["lid"].estimate
+    assert abs(estimate.pose[0, 3] - 0.302) * 1e3 < 0.15 * MM_PER_PX
+    region = estimate.view.mask
+    assert (region & silhouette).sum() / (region | silhouette).sum() > 0.9
+
+
+def test_a_flat_region_whose_sides_do_not_show_is_carried_as_its_outline():
+    tracking = RegionTracking(LidOnTable(), ["lid"], (), np.random.default_rng(0))
+    assert not tracking.followers["lid"].drawn_from_hull
 
 
 def test_the_sides_reach_grows_off_the_camera_axis_and_is_nothing_for_a_sheet():

@@ -213,3 +213,76 @@ def test_a_proposal_share_outside_zero_to_one_is_refused():
     tracker = PlanarTracker(CAMERA, ObjectView(mask, image), pose(0, 0, 0), np.random.default_rng(1))
     with pytest.raises(ValueError, match="share is a fraction"):
         tracker.propose(pose(0.1, 0, 0), 1.5)
+
+
+BOX_HALF_M = np.array([0.03, 0.03, 0.05])
+BOX_CORNERS_M = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float) * BOX_HALF_M
+
+
+def _standing_box(x_m: float) -> np.ndarray:
+    transform = pose(x_m, 0.0, 0.0)
+    transform[2, 3] = BOX_HALF_M[2]
+    return transform
+
+
+def render_box(transform, rng):
+    """The frame and the silhouette of a red box 10 cm tall standing on the table: its top
+    bright, its sides shaded darker."""
+    pixels = project(CAMERA, BOX_CORNERS_M @ transform[:3, :3].T + transform[:3, 3])
+    silhouette, top = (np.zeros((HEIGHT_PX, WIDTH_PX), np.uint8) for _ in range(2))
+    cv2.fillConvexPoly(silhouette, cv2.convexHull(np.rint(pixels).astype(np.int32)), 1)
+    cv2.fillConvexPoly(top, cv2.convexHull(np.rint(pixels[BOX_CORNERS_M[:, 2] > 0]).astype(np.int32)), 1)
+    image = np.full((HEIGHT_PX, WIDTH_PX, 3), (110, 95, 80), np.uint8)
+    image[silhouette > 0] = (140, 30, 30)
+    image[top > 0] = (200, 40, 40)
+    return np.clip(image + rng.normal(0, 6, image.shape), 0, 255).astype(np.uint8), silhouette > 0
+
+
+def _box_carried_under_the_camera(hull):
+    """The box's last view and its IoU with the silhouette, carried by a hand (its motion known)
+    from 12 cm off the camera's axis, where its side shows 6 px beside its top, to under it."""
+    rng = np.random.default_rng(5)
+    start = _standing_box(0.12)
+    image, mask = render_box(start, rng)
+    appearance = np.where(mask[..., None], image, 0).astype(np.uint8)
+    tracker = PlanarTracker(CAMERA, ObjectView(mask, appearance), start, np.random.default_rng(1),
+                            hull_object_m=hull)
+    previous = start
+    for k in range(1, 13):
+        current = _standing_box(0.12 - 0.01 * k)
+        image, truth = render_box(current, rng)
+        view = tracker.step(image, current @ np.linalg.inv(previous)).view
+        previous = current
+    return view, (view.mask & truth).sum() / (view.mask | truth).sum()
+
+
+def test_a_solid_drawn_from_its_hull_keeps_its_outline_where_the_outline_carried_flat_reaches_past_it():
+    drawn, drawn_iou = _box_carried_under_the_camera(BOX_CORNERS_M)
+    _, flat_iou = _box_carried_under_the_camera(None)
+    assert drawn_iou > 0.93 and flat_iou < 0.88
+    assert np.all(drawn.appearance[drawn.mask].any(-1))  # colours everywhere in it, filled from the nearest
+
+
+def test_a_hull_that_is_not_points_in_3d_is_refused():
+    image, mask = render(pose(0, 0, 0), np.random.default_rng(0))
+    with pytest.raises(ValueError, match="hull_object_m is Nx3"):
+        PlanarTracker(CAMERA, ObjectView(mask, image), pose(0, 0, 0), np.random.default_rng(1),
+                      hull_object_m=np.zeros((4, 2)))
+
+
+def test_a_solid_put_to_rest_takes_the_height_and_tilt_it_was_set_down_at_and_keeps_its_place_and_turn():
+    image, mask = render(pose(0, 0, 0), np.random.default_rng(0))
+    tracker = PlanarTracker(CAMERA, ObjectView(mask, image), pose(0, 0, 0), np.random.default_rng(1),
+                            hull_object_m=BOX_CORNERS_M)
+    tracker.particles = np.stack([pose(0.01 * k, -0.02 * k, 0.1 * k) for k in range(len(tracker.particles))])
+    tracker.particles[:, 2, 3] = np.linspace(0.0, 0.05, len(tracker.particles))  # drifted up to 5 cm
+    set_down = pose(0.3, 0.2, 1.0)
+    set_down[:3, :3] = set_down[:3, :3] @ cv2.Rodrigues(np.array([0.05, 0.0, 0.0]))[0]  # tilted 0.05 rad
+    set_down[2, 3] = 0.012
+    before = tracker.particles.copy()
+    tracker.rest_at_height_of(set_down)
+    assert np.allclose(tracker.particles[:, 2, 3], 0.012) and np.allclose(tracker.particles[:, :2, 3], before[:, :2, 3])
+    assert np.allclose(tracker.particles[:, 2, :3], set_down[2, :3])  # the tilt: where its axes point up or down
+    yaw = np.arctan2(tracker.particles[:, 1, 0] - tracker.particles[:, 0, 1], tracker.particles[:, 0, 0]
+                     + tracker.particles[:, 1, 1])
+    assert np.allclose(np.unwrap(yaw), 0.1 * np.arange(len(yaw)), atol=0.01)

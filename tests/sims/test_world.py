@@ -3,6 +3,7 @@ textures, seeded draws, what the robot knows apart from what was drawn."""
 
 import shutil
 
+import cv2
 import numpy as np
 import pybullet
 import pybullet_data
@@ -10,6 +11,7 @@ import pytest
 
 from executive.loader import read_scene
 from executive.worlds import build_world
+from perception.tracker import project
 
 SCENE = """\
 format: contact-executive/scene/1
@@ -142,13 +144,25 @@ truths:
 """
 
 
-def test_a_region_is_given_with_how_tall_its_parts_sides_stand(tmp_path):
-    """A box's and a disc's sides from their sizes; a tray's are not known (0)."""
+def test_a_region_is_given_with_its_parts_hull_which_outlines_it_where_it_stands(tmp_path):
+    """A box's corners and a disc's rims, their sides as tall as their sizes; a tray's hull is
+    not known (its sides 0). Projected from the pose given with it, the hull covers the region's
+    pixels: the box's all and only, the disc's to a 32-gon's edge."""
     path = tmp_path / "sides.yaml"
     path.write_text(SIDES_SCENE)
     world, evaluation, _ = build_world(read_scene(path), 0)
     try:
-        assert [world.start_region(name).sides_m for name in ("tea", "coaster", "tray")] == \
-            pytest.approx([0.04, 0.006, 0.0])
+        starts = {name: world.start_region(name) for name in ("tea", "coaster", "tray")}
+        assert [starts[name].sides_m for name in ("tea", "coaster", "tray")] == pytest.approx([0.04, 0.006, 0.0])
+        assert starts["tray"].hull_object_m is None
+        for name, least_iou in (("tea", 1.0), ("coaster", 0.95)):
+            start = starts[name]
+            pose = start.transform_object_to_world
+            pixels = project(world.camera, start.hull_object_m @ pose[:3, :3].T + pose[:3, 3])
+            hull = cv2.convexHull(pixels.astype(np.float32)).reshape(-1, 2)
+            inside = np.array([cv2.pointPolygonTest(hull, (float(u), float(v)), False) >= 0
+                               for v, u in np.ndindex(start.view.mask.shape)]).reshape(start.view.mask.shape)
+            iou = (inside & start.view.mask).sum() / (inside | start.view.mask).sum()
+            assert iou >= least_iou, name
     finally:
         evaluation.close()

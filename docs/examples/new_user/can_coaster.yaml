@@ -1,6 +1,8 @@
 # A new user's scene, written from the README alone in session 14: a red can 9 cm tall stood on a
-# pale coaster that stands up to 2 cm from where it should. Kept to show a limit: the can's tracked
-# region is its silhouette in the hand at t = 0, sides and all, carried as if flat (README, "Where it stops").
+# pale coaster that stands up to 2 cm from where it should. Its tracked region was its silhouette
+# in the hand at t = 0, sides and all, carried as if flat: on the coaster it reached past the can
+# (1 of 20 vouched for); drawn from the cylinder's hull at its pose since session 15 (README, "A new
+# user's can").
 format: contact-executive/scene/1
 scene: can_coaster
 description: stand a red can on a pale coaster that stands up to 2 cm from where it should
