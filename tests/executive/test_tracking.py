@@ -198,11 +198,12 @@ def test_the_sides_reach_grows_off_the_camera_axis_and_is_nothing_for_a_sheet():
 
 
 class HandOverLid:
-    """An arm that holds the lid with its tool at the lid's origin until told it let go."""
+    """An arm that holds the lid with its tool at ``tool_pose`` (the lid's origin) until told it
+    let go."""
 
-    def __init__(self) -> None:
+    def __init__(self, tool_pose: np.ndarray = np.eye(4)) -> None:
         self.holding: str | None = "lid"
-        self.kinematics = SimpleNamespace(transform_tool_to_world=lambda q: SimpleNamespace(homogeneous=np.eye(4)))
+        self.kinematics = SimpleNamespace(transform_tool_to_world=lambda q: SimpleNamespace(homogeneous=tool_pose))
 
     def held_object(self) -> str | None:
         return self.holding
@@ -238,3 +239,27 @@ def test_a_region_lost_after_its_hand_let_go_takes_up_where_the_hand_set_it_down
         tracking.step(lid, {})
     assert not explains_nothing(tracker.estimate)
     assert np.linalg.norm(tracker.estimate.pose[:2, 3]) < 2 * MM_PER_PX * 1e-3
+
+
+@dataclass
+class BoxInHand(BoxStanding):
+    """The standing box's world, the box held at t = 0 by a hand at its centre, its grip known."""
+
+    arms: dict = field(default_factory=lambda: {"right": HandOverLid(standing_box(0.3))})
+    knowledge: SimpleNamespace = field(default_factory=lambda: SimpleNamespace(
+        transforms_object_to_tool={"lid": np.eye(4)}))
+
+
+def test_a_solid_let_go_rests_at_the_height_its_hand_set_it_down_at():
+    """The camera looking down cannot see height: particles drifted 5 cm up while held (scripted)
+    are put back, once the hand lets go, at the height it set the box down at — not only the
+    half proposed there."""
+    world = BoxInHand()
+    tracking = RegionTracking(world, ["lid"], (), np.random.default_rng(0))
+    image, _ = frame_with_box(standing_box(0.3))
+    tracking.step(image, {})
+    tracker = tracking.followers["lid"]
+    tracker.particles[:, 2, 3] += 0.05
+    world.arms["right"].holding = None
+    tracking.step(image, {})
+    assert tracker.drawn_from_hull and np.all(np.abs(tracker.particles[:, 2, 3] - BOX_HALF_M) < 0.003)
