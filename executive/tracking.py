@@ -149,7 +149,8 @@ class RegionTracking:
                 hull = start.hull_object_m if sides_px >= SIDES_SHOW_PX else None
                 self.followers[name] = PlanarTracker(world.camera, start.view, start.transform_object_to_world, rng,
                                                      params, hull)
-                self._reference_colours[name] = reference_colours(start.view.appearance, start.view.mask)
+                if hull is None:  # a solid drawn from its hull is placed by its outline instead (_register)
+                    self._reference_colours[name] = reference_colours(start.view.appearance, start.view.mask)
 
     def _hand_poses(self) -> dict[str, np.ndarray]:
         """Each arm's tool pose now, from its joint encoders, by the object it holds."""
@@ -232,11 +233,12 @@ class RegionTracking:
         None where the frame does not place it. A solid drawn from its hull is placed by its outline,
         one colour against what is around it. The particles are left as they are."""
         estimate = tracker.estimate
-        colours = self._reference_colours[name]
         if tracker.drawn_from_hull:
             # A solid's shades fall where its faces turn to the light now, not where its template
             # had them: it is placed by its outline, one colour against what is around it.
             colours = np.median(estimate.view.appearance[estimate.view.mask].astype(np.float32), axis=0)[None]
+        else:
+            colours = self._reference_colours[name]
         registration = register(image, estimate.view, colours, excluded=robot_mask)
         if registration is None:
             return None

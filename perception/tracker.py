@@ -125,14 +125,6 @@ def _rotation(axis_angle: np.ndarray) -> np.ndarray:
     return np.eye(3) + np.sin(angle) * skew + (1 - np.cos(angle)) * skew @ skew
 
 
-def _yaw_rotation(yaw_rad) -> np.ndarray:
-    """Rotations (…x3x3) about the world's vertical by ``yaw_rad`` (scalar or …)."""
-    yaw_rad = np.asarray(yaw_rad, float)
-    c, s = np.cos(yaw_rad), np.sin(yaw_rad)
-    zero, one = np.zeros_like(c), np.ones_like(c)
-    return np.stack([np.stack([c, -s, zero], -1), np.stack([s, c, zero], -1), np.stack([zero, zero, one], -1)], -2)
-
-
 def _axis_angle(rotation: np.ndarray) -> np.ndarray:
     """The axis-angle vector (3,) of a rotation matrix turning less than π (one frame's turn of a
     hand): the inverse of ``_rotation``."""
@@ -247,10 +239,10 @@ class PlanarTracker:
         outline only grows a little nearer the camera, and particles drifted up 5 cm scored as
         well as those where the hand set it down (a 1.2 cm box on a coaster, seed 9)."""
         pose = np.asarray(pose, float)
-        rest_yaw = np.arctan2(pose[1, 0], pose[0, 0])
-        tilt = _yaw_rotation(-rest_yaw) @ pose[:3, :3]
+        up = np.array([0.0, 0.0, 1.0])
+        tilt = _rotation(-np.arctan2(pose[1, 0], pose[0, 0]) * up) @ pose[:3, :3]
         yaws = np.arctan2(self.particles[:, 1, 0], self.particles[:, 0, 0])
-        self.particles[:, :3, :3] = _yaw_rotation(yaws) @ tilt
+        self.particles[:, :3, :3] = _rotation(yaws[:, None] * up) @ tilt
         self.particles[:, 2, 3] = pose[2, 3]
 
     @property
