@@ -270,7 +270,8 @@ def _run(args: argparse.Namespace) -> int:
                                                world=args.world))
     except WorldBuildError as error:
         scene = task.scene_spec.path if task.scene_spec is not None else task.scene
-        print(f"{scene}: cannot be built for seed {args.seed}: {error}", file=sys.stderr)
+        where = f"{scene}:{error.declared_at[0]}:{error.declared_at[1]}" if error.declared_at else f"{scene}"
+        print(f"{where}: cannot be built for seed {args.seed}: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
     attempts = {record["step"]: record["attempt"] for record in result.attempts}
     print(f"{task.name}: tree {result.status} after {result.ticks} ticks, "

@@ -329,7 +329,8 @@ def _grip(node: Located, name: str, kind: PartKind, draws: Mapping[str, Draw]) -
             raise fields["along_m"].error(f"{name}.held.along_m slides the grip along an anchor: give held.anchor"
                                           f"{choices_hint('', kind.anchors)}")
         along = _value(fields["along_m"], f"{name}.held.along_m", draws)
-    return GripSpec(hand=hand, anchor=anchor, offset_m=offset, along_m=along, **known)
+    return GripSpec(hand=hand, anchor=anchor, offset_m=offset, along_m=along, declared_at=(node.line, node.column),
+                    **known)
 
 
 def _places(node: Located, objects: tuple[str, ...]) -> dict[str, tuple[float, float, float]]:

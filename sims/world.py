@@ -157,7 +157,7 @@ class PyBulletWorld:
             actual = grip_in_object(spec.held, spec.part, parts[spec.name], draws)
             believed = grip_in_object(spec.held, spec.part, _nominal_part(spec), None)
             tool_to_world = _put_in_hand(self.station, spec.held.hand, spec.name, poses[spec.name],
-                                         np.linalg.inv(actual))
+                                         np.linalg.inv(actual), spec.held.declared_at)
             self.knowledge.transforms_object_to_tool[spec.name] = np.linalg.inv(believed)
             held_at = (tool_to_world @ np.linalg.inv(believed))[:3, 3]
             self.knowledge.left_at[spec.name] = held_at
@@ -287,11 +287,11 @@ def _station_spec(scene: SceneSpec, draws: Mapping[str, Any]) -> StationSpec:
 
 
 def _put_in_hand(station: Station, hand: str, object_name: str, transform_object_to_world: np.ndarray,
-                 transform_object_to_tool: np.ndarray) -> np.ndarray:
+                 transform_object_to_tool: np.ndarray, declared_at: tuple[int, int] | None = None) -> np.ndarray:
     """Set-up only: pose the arm by IK so the object sits at the given pose in its hand, place
     the object there, close the fingers on it and grasp — the scene is wrong if the object is
-    not between the fingers there (or wider than they open). Returns the tool's pose the arm
-    reached (4x4, tool to world)."""
+    not between the fingers there (or wider than they open; SceneBuildError at ``declared_at``,
+    the grip's line and column). Returns the tool's pose the arm reached (4x4, tool to world)."""
     arm = station.arms[hand]
     tool_to_world = transform_object_to_world @ np.linalg.inv(transform_object_to_tool)
     solution = solve_ik(arm.kinematics, pin.SE3(tool_to_world), arm.joint_positions_rad())
@@ -313,7 +313,7 @@ def _put_in_hand(station: Station, hand: str, object_name: str, transform_object
     if not held:
         raise SceneBuildError(f"the {hand} hand's fingers do not close on the {object_name} where the scene has it "
                               f"held (held.anchor, held.position_m, held.rpy_deg): it must lie between them, at most "
-                              f"8 cm across their closing axis (the tool's y); move or turn the grip")
+                              f"8 cm across their closing axis (the tool's y); move or turn the grip", declared_at)
     return reached
 
 

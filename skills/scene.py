@@ -119,6 +119,7 @@ class GripSpec:
     rpy_deg: Value = (180.0, 0.0, 0.0)
     offset_m: Value | None = None
     along_m: Value | None = None
+    declared_at: tuple[int, int] | None = None  # (line, column) of `held:` in its scene file, for building's errors
 
 
 @dataclass(frozen=True)

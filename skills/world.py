@@ -29,7 +29,12 @@ from skills.skill import Skill
 
 class WorldBuildError(Exception):
     """A scene that parses but that a backend cannot build as written, for the seed's draws
-    (a grip off its object): a mistake in the scene file, said in its terms."""
+    (a grip off its object): a mistake in the scene file, said in its terms; ``declared_at``:
+    (line, column) in the scene file of what cannot be built, when known."""
+
+    def __init__(self, message: str, declared_at: tuple[int, int] | None = None) -> None:
+        super().__init__(message)
+        self.declared_at = declared_at
 
 
 @dataclass

@@ -120,14 +120,18 @@ def test_a_scene_whose_hand_cannot_close_on_what_it_holds_is_refused_when_built(
             pass
 
 
-def test_a_run_whose_scene_cannot_be_built_exits_2_naming_the_scene_and_seed_and_leaves_no_log(tmp_path):
+def test_a_run_whose_scene_cannot_be_built_exits_2_naming_the_grips_place_and_seed_and_leaves_no_log(tmp_path):
     old, new = UNGRASPABLE["a grip 8 cm above the soap"]
-    task = write(tmp_path, SCENE.replace(old, new))
+    scene = SCENE.replace(old, new)
+    task = write(tmp_path, scene)
+    line = next(number for number, text in enumerate(scene.splitlines(), 1) if "held: {" in text)
+    column = scene.splitlines()[line - 1].index("{") + 1
     out = tmp_path / "run"
     result = subprocess.run([sys.executable, "-m", "executive", "run", str(task), "--seed", "4", "--out", str(out)],
                             capture_output=True, text=True, timeout=120)
     assert result.returncode == 2 and "Traceback" not in result.stderr
-    assert f"{tmp_path / 'soap_dish.yaml'}: cannot be built for seed 4: the right hand's fingers" in result.stderr
+    assert f"{tmp_path / 'soap_dish.yaml'}:{line}:{column}: cannot be built for seed 4: the right hand's fingers" \
+        in result.stderr
     assert not (out / "tree.jsonl").exists()
 
 
