@@ -53,6 +53,12 @@ evidence:
    where the templates are flat, have no print to be shifted off.) With ``mutual_depth_px``,
    each side must also show deeper than that inside the other's region, or the verdict is not
    conclusive: a region too big at one end lays a strip of what lies beside it along its edge.
+7. A side seen must look like its object as a whole: its votes' mean colour within
+   ``side_colour_share`` of the two templates' mean distance over those votes (plus
+   ``mean_colour_floor``) from its own template's. A patch votes for the nearer template; a
+   third body of a pale grey that lies nearer one of two near shades than the other does so,
+   patch by patch, but its mean sits as far from that shade as the shades are apart. A side
+   that falls leaves the verdict to the other side, inconclusive.
 
 All colour distances are L1 over RGB in grey levels, as in the paper, saturated at 255: every
 threshold lies below that, so the saturation never changes a decision. Step 2 is
@@ -173,6 +179,13 @@ class HierarchyParams:
                            share of it from X's (0: no such votes). Default 0.5.
     mean_colour_floor:     ... and nearer by at least this (noise and light errors) [grey
                            levels]. Default 4.
+    side_colour_share:     a side seen counts only if its votes' mean colour is within this
+                           share of the two templates' mean distance over them, plus
+                           mean_colour_floor, from its own template's (0: no such test).
+                           Default 0.5: of 4,626 sides seen in the rendered sets of seeds 7,
+                           2026 and 99, one right side fell (11 grey levels from its template,
+                           the two 5 apart over its votes) and the three wrong ones, a grey bar
+                           taken for one of two near shades (19-23 from it, 21-26 apart).
     mutual_depth_px:       a mutual verdict is conclusive only if each side shows, in as many
                            votes as a side needs, deeper than this inside the other's region
                            [px]. Default 0 (any depth: regions off by at most the margin); a
@@ -209,6 +222,7 @@ class HierarchyParams:
     borrowed_tolerance: float = 1.5
     mean_colour_share: float = 0.5
     mean_colour_floor: float = 4.0
+    side_colour_share: float = 0.5
     mutual_depth_px: int = 0
 
     def __post_init__(self) -> None:
@@ -247,7 +261,7 @@ class HierarchyParams:
             raise ValueError(
                 "HierarchyParams.match_tolerance + vote_margin must be at most 255 (distances are "
                 f"saturated there), got {self.match_tolerance} + {self.vote_margin}")
-        for name in ("min_side_fraction", "other_side_share", "mean_colour_share"):
+        for name in ("min_side_fraction", "other_side_share", "mean_colour_share", "side_colour_share"):
             value = getattr(self, name)
             if not 0.0 <= value <= 1.0:
                 raise ValueError(f"HierarchyParams.{name} must be in [0, 1], got {value!r}")
@@ -397,6 +411,9 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
             conclusive = min(_votes_deep_inside(masks[PixelLabel.VOTE_A], view_b.mask, box, params.mutual_depth_px),
                              _votes_deep_inside(masks[PixelLabel.VOTE_B], view_a.mask, box, params.mutual_depth_px)) \
                 >= needed
+    if conclusive and params.side_colour_share > 0.0:
+        relation, conclusive = _sides_that_look_like_themselves(
+            relation, masks, (pixels, lit_a, lit_b), params)
 
     labels = np.zeros(usable.shape, np.uint8)
     for label, mask in masks.items():  # disjoint masks
@@ -612,6 +629,36 @@ def _decide(usable_px: int, votes_a: int, votes_b: int, raw_a: int, raw_b: int, 
     if raw_a == raw_b == 0:
         return Relation.INDEPENDENT, False
     return (Relation.ONE_WAY_UP if raw_a >= raw_b else Relation.ONE_WAY_DOWN), False
+
+
+def _sides_that_look_like_themselves(relation: Relation, masks: dict[PixelLabel, np.ndarray],
+                                     planes: tuple[colour.Planes, colour.Planes, colour.Planes],
+                                     params: HierarchyParams) -> tuple[Relation, bool]:
+    """The verdict with each side it names kept only if its votes' mean colour m_I is near its
+    own lit template's m_X: d(m_I, m_X) <= side_colour_share x d(m_X, m_Y) + mean_colour_floor
+    (L1, means over the side's votes, m_Y the other template's). A side that falls leaves the
+    relation to the side that stands (or as it was, if none does), inconclusive."""
+    pixels, lit_a, lit_b = planes
+    a_named = relation in (Relation.ONE_WAY_UP, Relation.MUTUAL)
+    b_named = relation in (Relation.ONE_WAY_DOWN, Relation.MUTUAL)
+    a_stands = not a_named or _looks_like(masks[PixelLabel.VOTE_A], pixels, lit_a, lit_b, params)
+    b_stands = not b_named or _looks_like(masks[PixelLabel.VOTE_B], pixels, lit_b, lit_a, params)
+    if a_stands and b_stands:
+        return relation, True
+    if relation is Relation.MUTUAL and (a_stands or b_stands):
+        return (Relation.ONE_WAY_UP if a_stands else Relation.ONE_WAY_DOWN), False
+    return relation, False
+
+
+def _looks_like(votes: np.ndarray, pixels: colour.Planes, lit_own: colour.Planes, lit_other: colour.Planes,
+                params: HierarchyParams) -> bool:
+    """Whether the frame's mean colour over the votes (0/255) is near the own template's, as
+    _sides_that_look_like_themselves says."""
+    def mean(colour_planes: colour.Planes) -> np.ndarray:
+        return np.array([cv2.mean(plane, mask=votes)[0] for plane in colour_planes])
+    own = mean(lit_own)
+    return float(colour.l1(mean(pixels) - own)) <= \
+        params.side_colour_share * float(colour.l1(own - mean(lit_other))) + params.mean_colour_floor
 
 
 def _side_needs(total_votes_px: int, params: HierarchyParams) -> float:

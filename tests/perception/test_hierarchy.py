@@ -399,6 +399,34 @@ def test_a_pale_bar_over_a_hidden_sheet_does_not_pass_for_it():
     assert unborrowed.relation is Relation.MUTUAL
 
 
+def test_a_grey_bar_nearer_one_of_two_near_shades_is_not_taken_for_that_sheet():
+    """A (mauve) lies on B (a mauve 21 grey levels off); a grey bar lies across the overlap's
+    right part and B's own pixels, ending inside the pair (no colour around it explains it).
+    Patch by patch the bar is nearer B than A, and B's light, partly read off the bar, lets it
+    match: "mutual". As a whole the bar's votes sit 37 grey levels from B's mean colour, farther
+    than the two shades are apart: no side of B is seen, and the verdict is not conclusive."""
+    paper_a = flat_view(RED_SHEET.mask, np.array([200, 160, 190], np.uint8))
+    paper_b = flat_view(GREEN_SHEET.mask, np.array([205, 172, 194], np.uint8))
+    image = compose(paper_b, paper_a)
+    image[52:108, 85:120] = (194, 192, 200)
+    image = with_noise(image, np.random.default_rng(0), 8.0)
+    result = estimate_hierarchy(image, paper_a, paper_b)
+    assert result.relation is Relation.ONE_WAY_UP and not result.conclusive
+    without_the_test = estimate_hierarchy(image, paper_a, paper_b, HierarchyParams(side_colour_share=0.0))
+    assert without_the_test.relation is Relation.MUTUAL and without_the_test.conclusive
+
+
+def test_both_sides_of_near_shades_that_show_look_like_themselves():
+    """The file of a near shade half inside its folder: each side's votes have its own mean
+    colour, and the mutual verdict stands."""
+    file_a = flat_view(rectangle(20, 90, 60, 120), np.array([200, 160, 190], np.uint8))
+    folder_back = flat_view(rectangle(50, 110, 40, 140), np.array([205, 172, 194], np.uint8))
+    folder_front = flat_view(rectangle(65, 110, 40, 140), np.array([205, 172, 194], np.uint8))
+    image = with_noise(compose(folder_back, file_a, folder_front), np.random.default_rng(1), 8.0)
+    result = estimate_hierarchy(image, file_a, folder_back)
+    assert result.relation is Relation.MUTUAL and result.conclusive
+
+
 # --- bad input -------------------------------------------------------------------------------
 
 def test_wrong_image_dtype_names_image():
@@ -446,6 +474,7 @@ def test_appearance_of_another_shape_names_the_view():
     ({"other_side_share": 1.2}, r"other_side_share must be in \[0, 1\]"),
     ({"mutual_depth_px": -1}, "mutual_depth_px must be a non-negative int"),
     ({"borrowed_tolerance": -1.0}, "borrowed_tolerance must be non-negative"),
+    ({"side_colour_share": 1.5}, r"side_colour_share must be in \[0, 1\]"),
 ])
 def test_invalid_params_are_refused_with_the_name(change, message):
     with pytest.raises(ValueError, match=message):
