@@ -113,8 +113,9 @@ class PandaArm:
     def width_between_fingers_m(self, object_name: str) -> float | None:
         """How wide the object is between the open fingers, along their closing axis through the
         tool point [m], from two rays cast inwards from just inside the pads; None when either
-        ray meets something else first or nothing (the object is not between the fingers, or is
-        wider than they open: a ray that starts inside it sees nothing)."""
+        ray meets something else first or nothing (the object is not between the fingers), or
+        starts inside it (wider than they open: Bullet then reports no hit, or one at the ray's
+        start, by the arm's posture)."""
         chord = self._chord_between_fingers(object_name)
         return None if chord is None else chord[0]
 
@@ -139,6 +140,8 @@ class PandaArm:
         if any(hit[0] != body for hit in hits):
             return None
         (_, _, fraction_a, *_), (_, _, fraction_b, *_) = hits
+        if min(fraction_a, fraction_b) <= 0.0:  # a ray that starts inside the object
+            return None
         # Ray a meets the object at reach (1 - fraction_a) along +closing, ray b as far along -closing.
         width_m = 2 * reach - reach * (fraction_a + fraction_b)
         return float(width_m), float(reach * (fraction_b - fraction_a) / 2), closing

@@ -7,6 +7,7 @@ import pytest
 
 from sims.parts import add_box
 from sims.station import Station, UnknownObject
+from skills.ik import solve_ik
 
 
 @pytest.fixture
@@ -36,6 +37,26 @@ def test_a_grasp_of_an_object_3_cm_below_the_fingers_holds_nothing(station):
     box = add_box(station.client_id, (0.02, 0.02, 0.02), 0.1, tuple(tool.translation - [0, 0, 0.05]))
     station.add_object("box", box)
     assert not arm.grasp("box") and arm.held_object() is None
+
+
+@pytest.mark.parametrize("half_extents_m, closes", [((0.03, 0.06, 0.012), False), ((0.06, 0.03, 0.012), True)])
+def test_fingers_close_on_a_book_only_if_it_is_narrower_than_they_open(station, half_extents_m, closes):
+    """A book 12 cm along the fingers' closing axis (world -y, the tool pointing down) is wider
+    than they open, 8 cm, wherever the hand stands over it; turned, 6 cm, it is between them. At
+    these postures Bullet reported the rays that start inside the wide book as hits at their
+    start, and the fingers "closed" on it 7.8 cm apart, inside it."""
+    arm = station.arms["right"]
+    book = add_box(station.client_id, half_extents_m, 0.3, (0.3, 0.0, 0.016))
+    station.add_object("book", book)
+    for x_m, y_m in [(0.28, -0.015), (0.29, 0.003), (0.30, -0.005), (0.32, 0.005)]:
+        target = np.eye(4)
+        target[:3, :3] = np.diag([1.0, -1.0, -1.0])
+        target[:3, 3] = (x_m, y_m, 0.016)
+        solution = solve_ik(arm.kinematics, pin.SE3(target), arm.joint_positions_rad())
+        arm.reset(solution.q_rad, finger_opening_m=0.01)
+        reached = arm.kinematics.transform_tool_to_world(solution.q_rad).translation
+        pybullet.resetBasePositionAndOrientation(book, reached, (0, 0, 0, 1), physicsClientId=station.client_id)
+        assert arm.close_on("book") is closes
 
 
 def test_grasped_object_follows_the_hand(station):
