@@ -180,13 +180,23 @@ class Eye:
         estimate = self._track_estimate(region)
         stand_in_share = self.tracking.stand_in_share(region)
         if estimate is not None and explains_nothing(estimate):
-            return f"{region}'s region is lost (it explains {estimate.likelihood:.2f} of the frame)"
+            return self._lost(region, view, f"it explains {estimate.likelihood:.2f} of the frame")
         if stand_in_share is None or stand_in_share >= LOST_MATCH_SHARE:
             return None
-        reason = f"{region}'s region is lost (no cut found it; only {stand_in_share:.2f} of it shows its colours)"
         hidden = self._hidden_by.get((region, partner))
         covered = 0.0 if hidden is None else np.count_nonzero(hidden & view.mask) / np.count_nonzero(view.mask)
-        return None if covered >= HIDDEN_SHARE else reason
+        return None if covered >= HIDDEN_SHARE else \
+            self._lost(region, view, f"no cut found it; only {stand_in_share:.2f} of it shows its colours")
+
+    def _lost(self, region: str, view: ObjectView, why: str) -> str:
+        """The reason a lost region cannot be judged, saying so when the robot's links cover
+        most of it (HIDDEN_SHARE): a hand that withdrew straight up over a small object hides
+        it from the camera above, which a retreat aside would not."""
+        robot = self._robot if self._robot is not None else self.world.robot_mask()
+        under_robot = np.count_nonzero(robot & view.mask) / np.count_nonzero(view.mask)
+        if under_robot >= HIDDEN_SHARE:
+            return f"{region}'s region is lost under the robot's links ({under_robot:.0%} of it behind them; {why})"
+        return f"{region}'s region is lost ({why})"
 
     def _track_estimate(self, region: str):
         """The particle filter's estimate of a tracked planar region, else None."""

@@ -117,6 +117,21 @@ def test_a_planar_region_that_explains_nothing_where_it_shows_is_lost_though_the
     assert check_lid(compose(PAN, POT, LID_OVER_POT), pot_likelihood=0.6).relation is Relation.ONE_WAY_UP
 
 
+def test_a_region_lost_under_the_robots_links_says_so():
+    """The hand withdrew straight up over the pot: its links cover most of the pot's region,
+    and the reason names them, as what a retreat aside would mend."""
+    frame = compose(PAN, LID_OVER_POT)
+    eye = eye_on(frame, KnockedPotTracking(pot_likelihood=0.01), pairs=(("lid", "pot"),))
+    links = np.zeros(frame.shape[:2], bool)
+    links[20:80, 30:120] = True
+    eye.world.robot_mask = lambda: links
+    eye.perceive()
+    observation = eye.check_pair("lid", "pot", DeltaSpec(), "lid vs pot")
+    assert observation.relation is None
+    assert observation.cannot_tell == \
+        "pot's region is lost under the robot's links (83% of it behind them; it explains 0.01 of the frame)"
+
+
 def test_the_picture_of_a_check_whose_region_is_lost_shows_where_that_region_stood(tmp_path):
     """Not the bare frame: the pot's region outlined where the tracker left it, so that a run's
     reader sees what the tracker followed."""
