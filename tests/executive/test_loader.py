@@ -19,7 +19,7 @@ TREES = Path(__file__).resolve().parents[2] / "trees"
 # where the method stops (docs/examples/limits).
 EXAMPLES = TREES.parent / "docs" / "examples"
 TASKS = sorted((TREES / "tasks").glob("*.yaml")) + sorted((EXAMPLES / "new_user").glob("*_on_*.yaml")) \
-    + sorted((EXAMPLES / "limits").glob("*_on_*.yaml"))
+    + sorted((EXAMPLES / "new_user").glob("*_off_*.yaml")) + sorted((EXAMPLES / "limits").glob("*_on_*.yaml"))
 
 
 def test_the_eight_operations_load_once_each():
