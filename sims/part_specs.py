@@ -188,13 +188,16 @@ class UrdfSpec:
 @dataclass(frozen=True)
 class MeshSpec:
     """A Wavefront OBJ file (relative to the scene file), scaled, collision as its convex hull.
-    Its frame is the mesh's origin."""
+    Its frame is the mesh's origin. ``convex``: the mesh is a convex solid (a box, a can, a jar),
+    so its vertices outline it from anywhere and a tracked region is drawn from them; False (a
+    mug, whose handle leaves a gap its hull would fill): its region is carried as it was seen."""
 
     file: str = ""
     scale: float = 1.0
     mass_kg: float = 0.1
     friction: float = 0.5
     rgba: tuple[float, float, float, float] = (0.8, 0.8, 0.8, 1.0)
+    convex: bool = False
 
 
 # An anchor: where a hand holds the part, in the part's frame [m], and the unit axis along
@@ -222,6 +225,7 @@ def lid_knob(spec: LidSpec) -> Anchor:
 
 
 CYLINDER_HULL_POINTS = 32  # around each rim: the polygon's sides fall 0.5 % of the radius inside the circle
+MESH_HULL_DIRECTIONS = 256  # about 13 deg apart: what none picks out lies within 1 % of the extent inside the rest
 
 
 def box_hull_m(spec: BoxSpec) -> np.ndarray:
@@ -235,6 +239,24 @@ def cylinder_hull_m(spec: CylinderSpec) -> np.ndarray:
     angles = np.linspace(0.0, 2.0 * np.pi, CYLINDER_HULL_POINTS, endpoint=False)
     rim = np.stack([spec.radius_m * np.cos(angles), spec.radius_m * np.sin(angles)], -1)
     return np.concatenate([np.column_stack([rim, np.full(len(rim), height)]) for height in (0.0, spec.height_m)])
+
+
+def mesh_hull_m(spec: MeshSpec) -> np.ndarray | None:
+    """A convex mesh's outermost vertices in its frame, scaled [m]: the vertices farthest along
+    MESH_HULL_DIRECTIONS directions spread over the sphere (every vertex of its hull that a
+    direction picks out; a hull's projection from anywhere is theirs to within the angle between
+    directions); None unless ``spec.convex``."""
+    if not spec.convex:
+        return None
+    with open(spec.file, encoding="utf-8") as obj:
+        vertices = np.array([[float(value) for value in line.split()[1:4]] for line in obj
+                             if line.startswith("v ")], float) * spec.scale
+    # A Fibonacci sphere: directions spread evenly, the same for every mesh.
+    index = np.arange(MESH_HULL_DIRECTIONS) + 0.5
+    polar = np.arccos(1.0 - 2.0 * index / MESH_HULL_DIRECTIONS)
+    azimuth = np.pi * (1.0 + 5.0 ** 0.5) * index
+    directions = np.column_stack([np.sin(polar) * np.cos(azimuth), np.sin(polar) * np.sin(azimuth), np.cos(polar)])
+    return vertices[np.unique(np.argmax(vertices @ directions.T, axis=0))]
 
 
 @dataclass(frozen=True)
@@ -253,7 +275,7 @@ class PartType:
     anchors: dict[str, Callable] = field(default_factory=dict)
     files: tuple[str, ...] = ()
     build: Callable[..., int] | None = None
-    hull_m: Callable[..., np.ndarray] | None = None
+    hull_m: Callable[..., np.ndarray | None] | None = None
 
     def kind(self, name: str) -> PartKind:
         return PartKind(name, self.summary, {each.name: each.default for each in fields(self.spec)},
@@ -280,7 +302,7 @@ PART_TYPES: dict[str, PartType] = {
                               "bottom's centre"),
     "dish": PartType(DishSpec, "a flat plate fixed on the table; its pose is its underside's centre"),
     "urdf": PartType(UrdfSpec, "a URDF file", files=("file",)),
-    "mesh": PartType(MeshSpec, "an OBJ mesh file", files=("file",)),
+    "mesh": PartType(MeshSpec, "an OBJ mesh file", files=("file",), hull_m=mesh_hull_m),
 }
 
 

@@ -166,3 +166,39 @@ def test_a_region_is_given_with_its_parts_hull_which_outlines_it_where_it_stands
             assert iou >= least_iou, name
     finally:
         evaluation.close()
+
+
+BOX_OBJ_CORNERS = [(x, y, z) for x in (-0.04, 0.04) for y in (-0.028, 0.028) for z in (-0.02, 0.02)]
+# Face-centre and inner vertices first: none lies on the hull's corners, the outline.
+BOX_OBJ = "".join(f"v {x} {y} {z}\n" for x, y, z in [(0.0, 0.0, 0.0), (0.04, 0.0, 0.0), (0.0, 0.0, 0.02)]
+                  + BOX_OBJ_CORNERS) + "".join(
+    f"f {a + 3} {b + 3} {c + 3}\n" for a, b, c in [(1, 3, 4), (1, 4, 2), (5, 6, 8), (5, 8, 7), (1, 2, 6), (1, 6, 5),
+                                                   (3, 7, 8), (3, 8, 4), (1, 5, 7), (1, 7, 3), (2, 4, 8), (2, 8, 6)])
+
+
+@pytest.mark.parametrize("convex", [True, False])
+def test_a_mesh_declared_convex_is_outlined_by_its_outermost_vertices(tmp_path, convex):
+    """The tea box as an OBJ mesh: declared convex, its hull is its eight corners (not its inner
+    or face-centre vertices) and outlines its region at t = 0; not declared, no hull is known and
+    its region is carried as seen."""
+    (tmp_path / "tea.obj").write_text(BOX_OBJ)
+    path = tmp_path / "sides.yaml"
+    mesh = (f"tea: {{part: mesh, file: tea.obj, convex: {str(convex).lower()}, "
+            "pose: {position_m: [0.32, 0.02, 0.026]}}")
+    path.write_text(SIDES_SCENE.replace(
+        "tea: {part: box, half_extents_m: [0.04, 0.028, 0.02], pose: {position_m: [0.32, 0.02, 0.026]}}", mesh))
+    world, evaluation, _ = build_world(read_scene(path), 0)
+    try:
+        start = world.start_region("tea")
+        if not convex:
+            assert start.hull_object_m is None and start.sides_m == 0.0
+            return
+        assert sorted(map(tuple, np.round(start.hull_object_m, 6))) == sorted(BOX_OBJ_CORNERS)
+        pose = start.transform_object_to_world
+        pixels = project(world.camera, start.hull_object_m @ pose[:3, :3].T + pose[:3, 3])
+        hull = cv2.convexHull(pixels.astype(np.float32)).reshape(-1, 2)
+        inside = np.array([cv2.pointPolygonTest(hull, (float(u), float(v)), False) >= 0
+                           for v, u in np.ndindex(start.view.mask.shape)]).reshape(start.view.mask.shape)
+        assert (inside & start.view.mask).sum() / (inside | start.view.mask).sum() >= 0.99
+    finally:
+        evaluation.close()
