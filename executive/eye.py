@@ -149,7 +149,7 @@ class Eye:
                                self._save(frame, view_a, view_b, None, f"{label}: cannot tell, {unseen}"),
                                cannot_tell=unseen)
         # The robot's own links vote for neither region: a white hand is not a white envelope.
-        robot = self._robot if self._robot is not None else self.world.robot_mask()
+        robot = self._robot_links()
         params = replace(self.params, mutual_depth_px=MUTUAL_GOAL_DEPTH_PX) if expect is Relation.MUTUAL \
             else self.params
         result = estimate_hierarchy(frame, view_a, view_b, params, occluder_mask=robot)
@@ -184,7 +184,7 @@ class Eye:
         if stand_in_share is None or stand_in_share >= LOST_MATCH_SHARE:
             return None
         hidden = self._hidden_by.get((region, partner))
-        covered = 0.0 if hidden is None else np.count_nonzero(hidden & view.mask) / np.count_nonzero(view.mask)
+        covered = 0.0 if hidden is None else _share_covered(view, hidden)
         return None if covered >= HIDDEN_SHARE else \
             self._lost(region, view, f"no cut found it; only {stand_in_share:.2f} of it shows its colours")
 
@@ -192,11 +192,14 @@ class Eye:
         """The reason a lost region cannot be judged, saying so when the robot's links cover
         most of it (HIDDEN_SHARE): a hand that withdrew straight up over a small object hides
         it from the camera above, which a retreat aside would not."""
-        robot = self._robot if self._robot is not None else self.world.robot_mask()
-        under_robot = np.count_nonzero(robot & view.mask) / np.count_nonzero(view.mask)
+        under_robot = _share_covered(view, self._robot_links())
         if under_robot >= HIDDEN_SHARE:
             return f"{region}'s region is lost under the robot's links ({under_robot:.0%} of it behind them; {why})"
         return f"{region}'s region is lost ({why})"
+
+    def _robot_links(self) -> np.ndarray:
+        """Where the robot's links are in the frame (HxW bool): the last tracked frame's, else now."""
+        return self._robot if self._robot is not None else self.world.robot_mask()
 
     def _track_estimate(self, region: str):
         """The particle filter's estimate of a tracked planar region, else None."""
@@ -269,3 +272,8 @@ class Eye:
             else check_picture(frame, view_a, view_b, result, title=title, scale=3, focus_padding_px=40)
         write_png(str(path), picture)
         return str(path)
+
+
+def _share_covered(view: ObjectView, cover: np.ndarray) -> float:
+    """The share of the region's pixels (a non-empty mask) that ``cover`` (HxW bool) covers."""
+    return np.count_nonzero(cover & view.mask) / np.count_nonzero(view.mask)
