@@ -17,7 +17,8 @@ evidence:
    region is off by a pixel or two at its edge, where the wrong object shows. An overlap with
    no usable pixel is contact (independent, the paper's "Independent or Contiguous"); one with
    fewer than ``min_overlap_px`` is a real overlap too small to judge (inconclusive).
-2. Each template is brought onto the frame from the pixels only its object covers: a
+2. Each template is brought onto the frame from the pixels only its object covers, but those
+   the colours seen just around the pair explain (a bar across them that reaches beyond): a
    per-channel light gain (robust to a third object hiding most of them), the shift of up to
    ``boundary_margin_px`` that best aligns its texture there, and a tolerance — how far its own
    pixels stay from it (``tolerance_factor`` times their median distance). A template too
@@ -42,7 +43,9 @@ evidence:
    verdict (one side seen, the other not) is conclusive only if what could be the other side
    is less than a side needs: the pixels that matched both templates without deciding, as
    coherent as votes, and the other side's votes before the opening (a thin strip of it: less
-   than ``other_side_share`` of a side's need, as the opening and the margin eat most of one).
+   than ``other_side_share`` of a side's need, as the opening and the margin eat most of one),
+   and as few pixels that match neither over their patch but look like the other side one by
+   one, in pairs (a strip two pixels wide beside a third body, whose patches are mostly it).
 6. A mutual verdict is looked at again: each side's votes must also stand against the other
    template at every shift up to ``boundary_margin_px`` — the other's patch farther by the
    margin at its best shift. A template only its plain pixels could align may be two pixels
@@ -289,7 +292,8 @@ class HierarchyResult:
     conclusive:  False when the overlap was large enough but no side had evidence (the relation
                  is then the plain majority of whatever votes there were, or independent), or
                  when one side had evidence and as many pixels as a side needs could be the
-                 other (undecided, or its votes too thin to be coherent); the relation is
+                 other (undecided, its votes too thin to be coherent, or a strip of it
+                 beside a third body); the relation is
                  then the side seen. Also False for a mutual verdict a side of which does
                  not show deeper than mutual_depth_px inside the other's region.
     gain_a / gain_b: per-channel light gain (image / template) applied to each template.
@@ -365,8 +369,11 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
     x0, x1 = max(left - margin, 0), min(left + box_width + margin, width)
     crop = np.s_[y0:y1, x0:x1]
 
-    own_a = template_fit.own_samples(view_a, view_b.mask, params.max_gain_samples)
-    own_b = template_fit.own_samples(view_b, view_a.mask, params.max_gain_samples)
+    palette = surroundings.palette(image, view_a.mask | view_b.mask, occluder_mask, params)
+    own_a = template_fit.beyond_palette(template_fit.own_samples(view_a, view_b.mask, params.max_gain_samples),
+                                        image, palette, params)
+    own_b = template_fit.beyond_palette(template_fit.own_samples(view_b, view_a.mask, params.max_gain_samples),
+                                        image, palette, params)
     gain_a, gain_b = template_fit.light_gains(image, ((view_a, own_a), (view_b, own_b)), params)
     fit_a = template_fit.fit_template(image, view_a, own_a, gain_a, params)
     fit_b = template_fit.fit_template(image, view_b, own_b, gain_b, params)
@@ -379,7 +386,6 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
     lit_b = colour.lit_planes(colour.window(view_b.appearance, (y0, y1, x0, x1), fit_b.shift_yx), fit_b.gain)
     pixels = colour.planes(image[crop])
     occluder = None if occluder_mask is None else occluder_mask[crop]
-    palette = surroundings.palette(image, view_a.mask | view_b.mask, occluder_mask, params)
     distances = (colour.distance(pixels, lit_a), colour.distance(pixels, lit_b))
     contrast = colour.distance(lit_a, lit_b)
     palette_distance = surroundings.palette_distance(pixels, palette)
@@ -391,8 +397,12 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
         count = {label: cv2.countNonZero(mask) for label, mask in masks.items()}
         # Undecided pixels in a patch a side's vote could fill: what a one-way verdict cannot rule out.
         undecided_px = cv2.countNonZero(_open(masks[PixelLabel.AMBIGUOUS], params.coherence_px))
+        beside_a_px, beside_b_px = _beside_third_bodies(
+            masks[PixelLabel.NEITHER], distances, (fit_a.tolerance, fit_b.tolerance), palette_distance, occluder,
+            params)
+        thin = (max(raw_a_px, beside_a_px), max(raw_b_px, beside_b_px))
         return masks, count, _decide(overlap_px - count[PixelLabel.BOUNDARY], count[PixelLabel.VOTE_A],
-                                     count[PixelLabel.VOTE_B], raw_a_px, raw_b_px, undecided_px, params)
+                                     count[PixelLabel.VOTE_B], thin, (raw_a_px, raw_b_px), undecided_px, params)
 
     masks, count, (relation, conclusive) = classify_and_decide()
     if relation is Relation.MUTUAL:
@@ -604,17 +614,22 @@ def _u8(condition: np.ndarray) -> np.ndarray:
     return condition.view(np.uint8) * np.uint8(255)
 
 
-def _decide(usable_px: int, votes_a: int, votes_b: int, raw_a: int, raw_b: int, undecided_px: int,
-            params: HierarchyParams) -> tuple[Relation, bool]:
+def _decide(usable_px: int, votes_a: int, votes_b: int, thin: tuple[int, int], raw: tuple[int, int],
+            undecided_px: int, params: HierarchyParams) -> tuple[Relation, bool]:
     """Relation from the vote counts; second value: whether the evidence was conclusive.
 
-    undecided_px: ambiguous pixels that survive the coherence opening. A one-way verdict says
-    the other side does not show; it is inconclusive when as many pixels as a side needs could
-    be that side: coherent pixels matching both templates, or other_side_share of it in the
-    other side's own votes before the opening (a strip too thin to survive it: a file's lip seen
-    from afar). An overlap with usable pixels, but fewer than min_overlap_px, is inconclusive."""
+    thin: per side, the larger of its votes before the opening and its pixels beside a third
+    body (_beside_third_bodies); raw: its votes before the opening; undecided_px: ambiguous
+    pixels that survive the coherence opening. A one-way verdict says the other side does not
+    show; it is inconclusive when as many pixels as a side needs could be that side: coherent
+    pixels matching both templates, or other_side_share of it in the other side's thin evidence
+    (a strip too thin to survive the opening: a file's lip seen from afar, a sheet's edge beside
+    a bar). An overlap with usable pixels, but fewer than min_overlap_px, is inconclusive; its
+    relation is the majority of the raw votes."""
     if usable_px == 0:  # contact: the regions meet within the margin
         return Relation.INDEPENDENT, True
+    raw_a, raw_b = raw
+    thin_a, thin_b = thin
     needed = _side_needs(votes_a + votes_b, params)
     a_seen, b_seen = votes_a >= needed, votes_b >= needed
     other_needed = params.other_side_share * needed
@@ -622,13 +637,34 @@ def _decide(usable_px: int, votes_a: int, votes_b: int, raw_a: int, raw_b: int, 
         if a_seen and b_seen:
             return Relation.MUTUAL, True
         if a_seen:
-            return Relation.ONE_WAY_UP, undecided_px < needed and raw_b < other_needed
+            return Relation.ONE_WAY_UP, undecided_px < needed and thin_b < other_needed
         if b_seen:
-            return Relation.ONE_WAY_DOWN, undecided_px < needed and raw_a < other_needed
+            return Relation.ONE_WAY_DOWN, undecided_px < needed and thin_a < other_needed
     # Too small an overlap, or too little coherent evidence: the plain majority of every vote cast.
     if raw_a == raw_b == 0:
         return Relation.INDEPENDENT, False
     return (Relation.ONE_WAY_UP if raw_a >= raw_b else Relation.ONE_WAY_DOWN), False
+
+
+def _beside_third_bodies(neither: np.ndarray, distances: tuple[np.ndarray, np.ndarray],
+                         tolerances: tuple[float, float], surroundings: np.ndarray | None,
+                         occluder: np.ndarray | None, params: HierarchyParams) -> tuple[int, int]:
+    """Pixels matched by neither template over their patch that each look like A, and like B,
+    one by one: within its tolerance, nearer it than the other template by vote_margin, and than
+    the colours around the pair; as pairs of pixels each way (a 2 px opening). A strip of a sheet
+    two or three pixels wide beside a third body, whose patches are mostly that body [px each].
+    The robot's own links (occluder) are not such a strip."""
+    candidates = neither if occluder is None else cv2.bitwise_and(neither, cv2.bitwise_not(_u8(occluder)))
+    counts = []
+    for own, other, tolerance in ((distances[0], distances[1], tolerances[0]),
+                                  (distances[1], distances[0], tolerances[1])):
+        nearer = cv2.add(own, int(params.vote_margin))
+        looks = cv2.bitwise_and(cv2.bitwise_and(candidates, _at_most(own, tolerance)),
+                                cv2.compare(other, nearer, cv2.CMP_GE))  # type: ignore[call-overload]
+        if surroundings is not None:
+            looks = cv2.bitwise_and(looks, cv2.compare(surroundings, nearer, cv2.CMP_GE))  # type: ignore[call-overload]
+        counts.append(cv2.countNonZero(_open(looks, 2)))
+    return counts[0], counts[1]
 
 
 def _sides_that_look_like_themselves(relation: Relation, masks: dict[PixelLabel, np.ndarray],

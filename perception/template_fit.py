@@ -47,15 +47,57 @@ def own_samples(view: ObjectView, other_mask: np.ndarray | None,
     return ys * stride, xs * stride
 
 
+def beyond_palette(own: tuple[np.ndarray, np.ndarray], image: np.ndarray, palette: np.ndarray,
+                   params: HierarchyParams) -> tuple[np.ndarray, np.ndarray]:
+    """The own samples (rows, columns) farther than ``palette_tolerance`` from every colour of the
+    surroundings' palette (perception.surroundings): a third body that crosses an object's own
+    pixels and reaches beyond the pair is not that object, and a dark sheet under a grey bar takes
+    almost any gain at the bar's pixels. With fewer than ``min_gain_samples`` left, the object is
+    lit and matched as one too hidden to measure its own (so is an object of the table's colour:
+    its pixels cannot be told from the table's)."""
+    ys, xs = own
+    if len(palette) == 0 or ys.size == 0:
+        return own
+    seen = image[ys, xs].astype(np.float32)
+    nearest = np.min(np.abs(seen[:, None, :] - palette[None]).sum(axis=2), axis=1)
+    keep = nearest > params.palette_tolerance
+    return ys[keep], xs[keep]
+
+
 def _gain_sample_colours(image: np.ndarray, view: ObjectView,
                         own: tuple[np.ndarray, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
     """Image and template colours (float32, Nx3) at the object's own samples (rows, columns),
-    skipping template colours too dark for a stable ratio."""
+    skipping pixels whose template is too dark in every channel for a stable ratio."""
     ys, xs = own
     seen = image[ys, xs].astype(np.float32)
     expected = view.appearance[ys, xs].astype(np.float32)
-    bright = (expected >= 16.0).all(axis=1)
+    bright = (expected >= DARKEST_RATIO_LEVEL).any(axis=1)
     return seen[bright], expected[bright]
+
+
+# A channel of a template darker than this gives no ratio worth reading (sensor noise of a few
+# grey levels is tens of percent of it) [grey level].
+DARKEST_RATIO_LEVEL = 16.0
+
+
+def _ratios(seen: np.ndarray, expected: np.ndarray) -> np.ndarray:
+    """seen / expected per channel (Nx3), NaN where the template is too dark to say."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(expected >= DARKEST_RATIO_LEVEL, seen / expected, np.nan)
+
+
+def _channel_medians(ratios: np.ndarray, fallback: np.ndarray | None = None) -> np.ndarray:
+    """Per-channel median of the ratios that are not NaN; a channel with none takes the
+    fallback's (or, without one, the mean of the channels that have some: a light of no colour
+    there)."""
+    gain = np.array([np.median(column[~np.isnan(column)]) if np.any(~np.isnan(column)) else np.nan
+                     for column in ratios.T])
+    missing = np.isnan(gain)
+    if missing.all():
+        return np.ones(3) if fallback is None else np.array(fallback)
+    if missing.any():
+        gain[missing] = fallback[missing] if fallback is not None else gain[~missing].mean()
+    return gain
 
 
 def light_gains(image: np.ndarray, views: tuple[tuple[ObjectView, tuple[np.ndarray, np.ndarray]], ...],
@@ -69,16 +111,20 @@ def light_gains(image: np.ndarray, views: tuple[tuple[ObjectView, tuple[np.ndarr
     no change at all) under which most of both objects' pixels match their templates, refined to
     the median ratio of the pixels it explains. Each object's gain is then the median ratio
     over its own pixels that match under the scene light, which allows for its own shading. An
-    object with too few matching pixels keeps the scene light.
+    object with too few matching pixels keeps the scene light. A ratio is read only in channels
+    where the template is not too dark (DARKEST_RATIO_LEVEL): a blue sheet says nothing of the
+    light's red, which then is the scene's (or, for the scene, the mean of its other channels).
     """
     samples = [_gain_sample_colours(image, view, own) for view, own in views]
     seen = np.concatenate([s for s, _ in samples])
     expected = np.concatenate([e for _, e in samples])
     if len(seen) < params.min_gain_samples:
         return np.ones(3), np.ones(3)
+    ratios = _ratios(seen, expected)
     picks = colour.evenly_spaced(len(seen), params.gain_candidates)
-    candidates = np.vstack([np.ones(3), seen[picks] / expected[picks]])
-    candidates = np.clip(candidates, *params.gain_limits)
+    picked = ratios[picks]
+    picked = np.where(np.isnan(picked), np.nanmean(picked, axis=1, keepdims=True), picked)
+    candidates = np.clip(np.vstack([np.ones(3), picked]), *params.gain_limits)
     residual = _residuals_under(candidates, seen, expected)
     inliers = np.count_nonzero(residual <= params.gain_inlier_tolerance, axis=1)
     best = candidates[int(np.argmax(inliers))]
@@ -86,7 +132,7 @@ def light_gains(image: np.ndarray, views: tuple[tuple[ObjectView, tuple[np.ndarr
     # of every pixel it explains — what an object too hidden to measure its own is lit by.
     explained = colour.l1(seen - best * expected) <= params.gain_inlier_tolerance
     scene_gain = best if np.count_nonzero(explained) < params.min_gain_samples else \
-        np.clip(colour.median(seen[explained] / expected[explained]), *params.gain_limits)
+        np.clip(_channel_medians(ratios[explained]), *params.gain_limits)
     gains = []
     for object_seen, object_expected in samples:
         residual = colour.l1(object_seen - scene_gain * object_expected)
@@ -94,7 +140,7 @@ def light_gains(image: np.ndarray, views: tuple[tuple[ObjectView, tuple[np.ndarr
         if np.count_nonzero(matches) < params.min_gain_samples:
             gains.append(scene_gain)
         else:
-            ratio = colour.median(object_seen[matches] / object_expected[matches])
+            ratio = _channel_medians(_ratios(object_seen[matches], object_expected[matches]), scene_gain)
             gains.append(np.clip(ratio, *params.gain_limits))
     return gains[0], gains[1]
 

@@ -427,6 +427,50 @@ def test_both_sides_of_near_shades_that_show_look_like_themselves():
     assert result.relation is Relation.MUTUAL and result.conclusive
 
 
+def test_a_sheets_light_is_read_off_its_own_pixels_not_a_bar_across_them_that_reaches_beyond():
+    """A pink sheet runs into a dark red one (mutual); a grey bar across the frame covers most
+    of the pink sheet's own pixels. Under the light that makes the bar pass for pink, the dark
+    red's pixels match too (a gain changes little on dark colours): read off every own pixel,
+    the pink sheet's light followed the bar on half the seeds. The bar's colour shows around
+    the pair, and its pixels are not the sheet's."""
+    pink_a = flat_view(rectangle(20, 80, 24, 100), np.array([223, 159, 147], np.uint8))
+    red_b = flat_view(rectangle(40, 110, 40, 140), np.array([120, 40, 30], np.uint8))
+    red_front = flat_view(rectangle(50, 110, 40, 140), np.array([120, 40, 30], np.uint8))
+    light_rgb = np.array([1.02, 1.06, 1.13])
+    lit = compose(red_b, pink_a, red_front).astype(np.float32)
+    lit[pink_a.mask | red_b.mask] *= light_rgb
+    lit[0:39, :] = (194, 192, 202)
+    lit = np.clip(lit, 0, 255).astype(np.uint8)
+    errors, errors_without_surroundings = [], []
+    for seed in range(10):
+        image = with_noise(lit, np.random.default_rng(seed), 8.0)
+        result = estimate_hierarchy(image, pink_a, red_b)
+        assert result.relation is Relation.MUTUAL and result.conclusive
+        errors.append(np.abs(np.array(result.gain_a) - light_rgb).max())
+        blind = estimate_hierarchy(image, pink_a, red_b, HierarchyParams(palette_size=0))
+        errors_without_surroundings.append(np.abs(np.array(blind.gain_a) - light_rgb).max())
+    assert max(errors) <= 0.03
+    assert sum(error > 0.06 for error in errors_without_surroundings) >= 3
+
+
+def test_a_strip_of_the_hidden_side_beside_a_third_body_leaves_one_way_unsure():
+    """Dark red lies on pink but for a strip where pink runs over it; a grey bar across the frame
+    hides all of that strip but its last two rows. Their patches are mostly bar and red, so no
+    vote says pink shows — but pixel by pixel they are pink: "one way down" is not conclusive.
+    The bar two rows wider, the same verdict is."""
+    pink_a = flat_view(rectangle(20, 80, 20, 100), np.array([223, 159, 147], np.uint8))
+    red_b = flat_view(rectangle(50, 110, 60, 140), np.array([120, 40, 30], np.uint8))
+    red_front = flat_view(rectangle(60, 110, 60, 140), np.array([120, 40, 30], np.uint8))
+    for bar_bottom, conclusive in ((58, False), (60, True)):
+        image = compose(red_b, pink_a, red_front)
+        image[50:bar_bottom, :] = (194, 192, 202)
+        image = with_noise(image, np.random.default_rng(4), 8.0)
+        result = estimate_hierarchy(image, pink_a, red_b)
+        assert result.relation is Relation.ONE_WAY_DOWN and result.votes_a_px == 0
+        assert result.conclusive is conclusive
+        assert (result.label_image(image.shape[:2])[58:60, 62:98] == PixelLabel.NEITHER).all()
+
+
 # --- bad input -------------------------------------------------------------------------------
 
 def test_wrong_image_dtype_names_image():

@@ -34,6 +34,43 @@ def test_light_gain_is_found_under_a_third_object_hiding_most_of_a_sheet():
     assert np.allclose(gain_red, gain_rgb, atol=0.06)
 
 
+def test_a_blue_sheet_too_dark_in_red_to_read_its_ratio_still_gives_the_lights_green_and_blue():
+    """Every pixel of the blue sheet is darker than DARKEST_RATIO_LEVEL in red; the other sheet
+    shows too few pixels of its own to measure a light. The light's green and blue are read off
+    the blue sheet, its red is theirs' mean (a light of no colour where nothing says)."""
+    blue = flat_view(rectangle(20, 110, 20, 150), np.array([12, 97, 207], np.uint8))
+    pale = flat_view(rectangle(19, 60, 30, 100), np.array([165, 171, 202], np.uint8))
+    light_rgb = np.array([1.05, 1.10, 1.15])
+    image = compose(blue, pale).astype(np.float32)
+    image[blue.mask | pale.mask] *= light_rgb
+    image = with_noise(np.clip(image, 0, 255).astype(np.uint8), np.random.default_rng(5), 4.0)
+    params = HierarchyParams()
+    own = [template_fit.own_samples(view, other.mask, params.max_gain_samples)
+           for view, other in ((pale, blue), (blue, pale))]
+    assert len(own[0][0]) < params.min_gain_samples
+    gain_pale, gain_blue = template_fit.light_gains(image, ((pale, own[0]), (blue, own[1])), params)
+    assert np.allclose(gain_blue[1:], light_rgb[1:], atol=0.02)
+    assert gain_blue[0] == pytest.approx(gain_blue[1:].mean())
+    assert np.allclose(gain_pale, gain_blue)
+
+
+def test_own_samples_the_surroundings_explain_are_not_the_objects():
+    """A bar the colour of the palette's grey lies across most of the red sheet's own pixels:
+    only the red ones are kept; with every one of them the palette's colour, none is."""
+    image = compose(GREEN_SHEET, RED_SHEET)
+    image[rectangle(20, 60, 0, 160)] = ARM_RGB
+    image = with_noise(image, np.random.default_rng(3), 4.0)
+    params = HierarchyParams()
+    palette = np.array([ARM_RGB], np.float32)
+    own = template_fit.own_samples(RED_SHEET, GREEN_SHEET.mask, params.max_gain_samples)
+    ys, xs = template_fit.beyond_palette(own, image, palette, params)
+    assert 0 < len(ys) < len(own[0])
+    assert (ys >= 60).all()
+    hidden = flat_view(rectangle(20, 60, 20, 100), RED_RGB)
+    ys, _ = template_fit.beyond_palette(template_fit.own_samples(hidden, None, 400), image, palette, params)
+    assert len(ys) == 0
+
+
 def test_a_template_off_by_a_pixel_is_shifted_back_and_its_tolerance_measured():
     striped = np.zeros((120, 160, 3), np.uint8)
     striped[RED_SHEET.mask] = RED_RGB
