@@ -64,6 +64,11 @@ def beyond_palette(own: tuple[np.ndarray, np.ndarray], image: np.ndarray, palett
     return ys[keep], xs[keep]
 
 
+# A channel of a template darker than this gives no ratio worth reading (sensor noise of a few
+# grey levels is tens of percent of it) [grey level].
+DARKEST_RATIO_LEVEL = 16.0
+
+
 def _gain_sample_colours(image: np.ndarray, view: ObjectView,
                         own: tuple[np.ndarray, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
     """Image and template colours (float32, Nx3) at the object's own samples (rows, columns),
@@ -75,11 +80,6 @@ def _gain_sample_colours(image: np.ndarray, view: ObjectView,
     return seen[bright], expected[bright]
 
 
-# A channel of a template darker than this gives no ratio worth reading (sensor noise of a few
-# grey levels is tens of percent of it) [grey level].
-DARKEST_RATIO_LEVEL = 16.0
-
-
 def _ratios(seen: np.ndarray, expected: np.ndarray) -> np.ndarray:
     """seen / expected per channel (Nx3), NaN where the template is too dark to say."""
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -87,16 +87,16 @@ def _ratios(seen: np.ndarray, expected: np.ndarray) -> np.ndarray:
 
 
 def _channel_medians(ratios: np.ndarray, fallback: np.ndarray | None = None) -> np.ndarray:
-    """Per-channel median of the ratios that are not NaN; a channel with none takes the
-    fallback's (or, without one, the mean of the channels that have some: a light of no colour
-    there)."""
-    gain = np.array([np.median(column[~np.isnan(column)]) if np.any(~np.isnan(column)) else np.nan
-                     for column in ratios.T])
+    """Per-channel median of the ratios (Nx3, each row with a channel that is not NaN); a
+    channel with none takes the fallback's or, without one, the mean of the others (a light of
+    no colour where nothing says)."""
+    gain = np.full(3, np.nan, np.float32)
+    for channel in range(3):
+        read = ratios[:, channel][~np.isnan(ratios[:, channel])]
+        if read.size:
+            gain[channel] = np.median(read)
     missing = np.isnan(gain)
-    if missing.all():
-        return np.ones(3) if fallback is None else np.array(fallback)
-    if missing.any():
-        gain[missing] = fallback[missing] if fallback is not None else gain[~missing].mean()
+    gain[missing] = fallback[missing] if fallback is not None else gain[~missing].mean()
     return gain
 
 
