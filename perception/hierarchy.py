@@ -357,17 +357,8 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
     if occluder_mask is not None and (occluder_mask.shape != image.shape[:2] or occluder_mask.dtype != bool):
         raise ValueError(f"occluder_mask must be a bool array of shape {image.shape[:2]}, got "
                          f"{occluder_mask.dtype} {occluder_mask.shape}")
-    overlap = view_a.mask & view_b.mask
-    left, top, box_width, box_height = cv2.boundingRect(overlap.view(np.uint8))
-    if box_width == 0:
+    if _bounding_box(view_a.mask & view_b.mask) is None:
         return _no_overlap_result()
-    overlap_px = int(np.count_nonzero(overlap[top:top + box_height, left:left + box_width]))
-
-    margin = params.boundary_margin_px
-    height, width = overlap.shape
-    y0, y1 = max(top - margin, 0), min(top + box_height + margin, height)
-    x0, x1 = max(left - margin, 0), min(left + box_width + margin, width)
-    crop = np.s_[y0:y1, x0:x1]
 
     palette = surroundings.palette(image, view_a.mask | view_b.mask, occluder_mask, params)
     own_a = template_fit.beyond_palette(template_fit.own_samples(view_a, view_b.mask, params.max_gain_samples),
@@ -379,6 +370,20 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
     fit_b = template_fit.fit_template(image, view_b, own_b, gain_b, params)
     fit_a, fit_b = (template_fit.borrow_tolerance(fit_a, fit_b, params),
                     template_fit.borrow_tolerance(fit_b, fit_a, params))
+    # A region is misregistered with its template, so it moves with the shift its print was
+    # aligned by: two regions each off by 2 px along a diagonal put an edge 2.8 px off, past the margin.
+    mask_a, mask_b = _shifted_mask(view_a.mask, fit_a.shift_yx), _shifted_mask(view_b.mask, fit_b.shift_yx)
+    overlap = mask_a & mask_b
+    bounds = _bounding_box(overlap)
+    if bounds is None:  # the regions only touched, and their shifts part them
+        return _no_overlap_result()
+    left, top, box_width, box_height = bounds
+    overlap_px = int(np.count_nonzero(overlap[top:top + box_height, left:left + box_width]))
+    margin = params.boundary_margin_px
+    height, width = overlap.shape
+    y0, y1 = max(top - margin, 0), min(top + box_height + margin, height)
+    x0, x1 = max(left - margin, 0), min(left + box_width + margin, width)
+    crop = np.s_[y0:y1, x0:x1]
 
     overlap_crop = cv2.compare(overlap[crop].view(np.uint8), 0, cv2.CMP_GT)  # type: ignore[call-overload]
     usable = _erode(overlap_crop, margin)
@@ -418,8 +423,8 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
         if relation is Relation.MUTUAL and conclusive and params.mutual_depth_px > 0:
             # Each side must also show beyond a misplaced edge of the other's region.
             needed = _side_needs(count[PixelLabel.VOTE_A] + count[PixelLabel.VOTE_B], params)
-            conclusive = min(_votes_deep_inside(masks[PixelLabel.VOTE_A], view_b.mask, box, params.mutual_depth_px),
-                             _votes_deep_inside(masks[PixelLabel.VOTE_B], view_a.mask, box, params.mutual_depth_px)) \
+            conclusive = min(_votes_deep_inside(masks[PixelLabel.VOTE_A], mask_b, box, params.mutual_depth_px),
+                             _votes_deep_inside(masks[PixelLabel.VOTE_B], mask_a, box, params.mutual_depth_px)) \
                 >= needed
     if conclusive and params.side_colour_share > 0.0:
         relation, conclusive = _sides_that_look_like_themselves(
@@ -715,6 +720,21 @@ def _votes_deep_inside(votes: np.ndarray, other_mask: np.ndarray, box: tuple[int
     grown = cv2.compare(other_mask[top:bottom, left:right].view(np.uint8), 0, cv2.CMP_GT)  # type: ignore[call-overload]
     deep = _erode(grown, depth_px)[y0 - top:y1 - top, x0 - left:x1 - left]
     return cv2.countNonZero(cv2.bitwise_and(votes, deep))
+
+
+def _bounding_box(mask: np.ndarray) -> tuple[int, int, int, int] | None:
+    """(left, top, width, height) of the bool mask's pixels [px], or None if it has none."""
+    box = cv2.boundingRect(mask.view(np.uint8))
+    return None if box[2] == 0 else box
+
+
+def _shifted_mask(mask: np.ndarray, shift_yx: tuple[int, int]) -> np.ndarray:
+    """The region as its template, compared at ``shift_yx``, lies on the frame: mask[y + dy, x + dx]
+    at (y, x), its edge rows and columns repeated beyond the frame (bool, HxW)."""
+    if shift_yx == (0, 0):
+        return mask
+    height, width = mask.shape
+    return colour.window(mask.view(np.uint8), (0, height, 0, width), shift_yx).view(bool)
 
 
 def _rgb(gain: np.ndarray) -> tuple[float, float, float]:
