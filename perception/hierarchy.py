@@ -22,7 +22,10 @@ evidence:
    per-channel light gain (robust to a third object hiding most of them), the shift of up to
    ``boundary_margin_px`` that best aligns its texture there, and a tolerance — how far its own
    pixels stay from it (``tolerance_factor`` times their median distance). A template too
-   hidden to measure one borrows the other's, with a margin (``borrowed_tolerance``).
+   hidden to measure one borrows the other's, with a margin (``borrowed_tolerance``). Each
+   region then moves with its template's shift, and R_AB is taken of the moved regions: a
+   region is misregistered with its print, and two regions each off by the margin along a
+   diagonal put a tilted edge 1.4 times the margin off.
 3. A pixel's evidence is its patch's, not its own: the distances to the aligned templates are
    averaged over its ``patch_px``² patch, so print and texture count by their shape (a shifted
    mark matches nothing) and noise averages out. Where the two templates differ too little in
@@ -284,7 +287,8 @@ class HierarchyParams:
 class HierarchyResult:
     """The estimated relation and the evidence behind it. Pixel counts are in [px].
 
-    overlap_px:  |R_A ∩ R_B|, before trimming the boundary.
+    overlap_px:  |R_A ∩ R_B|, each region moved by its template's shift, before trimming the
+                 boundary.
     usable_px:   overlap pixels farther than the margin from both edges.
     votes_a_px / votes_b_px: coherent votes for A (A visible) and B (B visible).
     ignored_px:  overlap pixels that did not vote, by reason (keys: the PixelLabel names

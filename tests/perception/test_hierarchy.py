@@ -167,6 +167,24 @@ def test_masks_misregistered_by_2_px_keep_one_way(dy_a, dx_a, dy_b, dx_b):
     assert result.votes_b_px == 0
 
 
+@pytest.mark.parametrize("shift_a, shift_b", [((2, 2), (-2, -2)), ((-2, 2), (2, -2))])
+def test_regions_misregistered_with_their_print_are_moved_back_by_the_shift_that_aligns_it(shift_a, shift_b):
+    """Each region off by 2 px along a diagonal, with its template: the shift that lines up each
+    print moves its region back too, so the overlap judged is where the sheets overlap, and every
+    vote lies in it (a tilted edge off so is 2.8 px off, past the margin)."""
+    rng = np.random.default_rng(11)
+    printed_a = printed_view(rectangle(20, 80, 20, 100), (200, 160, 190), rng)
+    printed_b = printed_view(rectangle(50, 110, 60, 140), (120, 180, 200), rng)
+    image = with_noise(compose(printed_a, printed_b), rng, 8.0)
+    result = estimate_hierarchy(image, shifted(printed_a, *shift_a), shifted(printed_b, *shift_b))
+    assert (result.shift_a_yx, result.shift_b_yx) == (shift_a, shift_b)
+    true_overlap = printed_a.mask & printed_b.mask
+    assert result.overlap_px == np.count_nonzero(true_overlap)
+    labels = result.label_image(image.shape[:2])
+    assert not np.any((labels != PixelLabel.OUTSIDE) & ~true_overlap)
+    assert result.relation is Relation.ONE_WAY_DOWN and result.conclusive
+
+
 def test_misregistered_masks_without_a_margin_let_the_hidden_sheet_vote():
     image = compose(GREEN_SHEET, RED_SHEET)
     a, b = shifted(RED_SHEET, 2, 2), shifted(GREEN_SHEET, -2, -2)
