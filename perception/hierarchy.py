@@ -669,9 +669,9 @@ def _beside_third_bodies(neither: np.ndarray, distances: tuple[np.ndarray, np.nd
                                   (distances[1], distances[0], tolerances[1])):
         nearer = cv2.add(own, int(params.vote_margin))
         looks = cv2.bitwise_and(cv2.bitwise_and(candidates, _at_most(own, tolerance)),
-                                cv2.compare(other, nearer, cv2.CMP_GE))  # type: ignore[call-overload]
+                                cv2.compare(other, nearer, cv2.CMP_GE))
         if surroundings is not None:
-            looks = cv2.bitwise_and(looks, cv2.compare(surroundings, nearer, cv2.CMP_GE))  # type: ignore[call-overload]
+            looks = cv2.bitwise_and(looks, cv2.compare(surroundings, nearer, cv2.CMP_GE))
         counts.append(cv2.countNonZero(_open(looks, 2)))
     return counts[0], counts[1]
 
@@ -728,8 +728,8 @@ def _votes_deep_inside(votes: np.ndarray, other_mask: np.ndarray, box: tuple[int
 
 def _bounding_box(mask: np.ndarray) -> tuple[int, int, int, int] | None:
     """(left, top, width, height) of the bool mask's pixels [px], or None if it has none."""
-    box = cv2.boundingRect(mask.view(np.uint8))
-    return None if box[2] == 0 else box
+    left, top, width, height = cv2.boundingRect(mask.view(np.uint8))
+    return None if width == 0 else (left, top, width, height)
 
 
 def _shifted_mask(mask: np.ndarray, shift_yx: tuple[int, int]) -> np.ndarray:
