@@ -406,12 +406,18 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
         count = {label: cv2.countNonZero(mask) for label, mask in masks.items()}
         # Undecided pixels in a patch a side's vote could fill: what a one-way verdict cannot rule out.
         undecided_px = cv2.countNonZero(_open(masks[PixelLabel.AMBIGUOUS], params.coherence_px))
-        beside_a_px, beside_b_px = _beside_third_bodies(
-            masks[PixelLabel.NEITHER], distances, (fit_a.tolerance, fit_b.tolerance), palette_distance, occluder,
-            params)
-        thin = (max(raw_a_px, beside_a_px), max(raw_b_px, beside_b_px))
-        return masks, count, _decide(overlap_px - count[PixelLabel.BOUNDARY], count[PixelLabel.VOTE_A],
-                                     count[PixelLabel.VOTE_B], thin, (raw_a_px, raw_b_px), undecided_px, params)
+        votes = (overlap_px - count[PixelLabel.BOUNDARY], count[PixelLabel.VOTE_A], count[PixelLabel.VOTE_B])
+        raw = (raw_a_px, raw_b_px)
+        relation, conclusive = _decide(*votes, raw, raw, undecided_px, params)
+        if conclusive and relation in (Relation.ONE_WAY_UP, Relation.ONE_WAY_DOWN):
+            # Only a sure one-way verdict can be made unsure by a strip of its unseen side.
+            unseen = 1 if relation is Relation.ONE_WAY_UP else 0
+            beside_px = _beside_third_body(masks[PixelLabel.NEITHER], distances[unseen], distances[1 - unseen],
+                                           (fit_a.tolerance, fit_b.tolerance)[unseen], palette_distance, occluder,
+                                           params)
+            thin = (raw_a_px, max(raw_b_px, beside_px)) if unseen else (max(raw_a_px, beside_px), raw_b_px)
+            relation, conclusive = _decide(*votes, thin, raw, undecided_px, params)
+        return masks, count, (relation, conclusive)
 
     masks, count, (relation, conclusive) = classify_and_decide()
     if relation is Relation.MUTUAL:
@@ -628,7 +634,7 @@ def _decide(usable_px: int, votes_a: int, votes_b: int, thin: tuple[int, int], r
     """Relation from the vote counts; second value: whether the evidence was conclusive.
 
     thin: per side, the larger of its votes before the opening and its pixels beside a third
-    body (_beside_third_bodies); raw: its votes before the opening; undecided_px: ambiguous
+    body (_beside_third_body); raw: its votes before the opening; undecided_px: ambiguous
     pixels that survive the coherence opening. A one-way verdict says the other side does not
     show; it is inconclusive when as many pixels as a side needs could be that side: coherent
     pixels matching both templates, or other_side_share of it in the other side's thin evidence
@@ -655,25 +661,20 @@ def _decide(usable_px: int, votes_a: int, votes_b: int, thin: tuple[int, int], r
     return (Relation.ONE_WAY_UP if raw_a >= raw_b else Relation.ONE_WAY_DOWN), False
 
 
-def _beside_third_bodies(neither: np.ndarray, distances: tuple[np.ndarray, np.ndarray],
-                         tolerances: tuple[float, float], surroundings: np.ndarray | None,
-                         occluder: np.ndarray | None, params: HierarchyParams) -> tuple[int, int]:
-    """Pixels matched by neither template over their patch that each look like A, and like B,
-    one by one: within its tolerance, nearer it than the other template by vote_margin, and than
-    the colours around the pair; as pairs of pixels each way (a 2 px opening). A strip of a sheet
-    two or three pixels wide beside a third body, whose patches are mostly that body [px each].
-    The robot's own links (occluder) are not such a strip."""
+def _beside_third_body(neither: np.ndarray, own: np.ndarray, other: np.ndarray, tolerance: float,
+                       surroundings: np.ndarray | None, occluder: np.ndarray | None, params: HierarchyParams) -> int:
+    """Pixels matched by neither template over their patch that each look like one side (its
+    distance ``own``, the other's ``other``, uint8) one by one: within its tolerance, nearer it
+    than the other template by vote_margin, and than the colours around the pair; counted in
+    pairs (a 2 px opening) [px]. A strip of a sheet two or three pixels wide beside a third body,
+    whose patches are mostly that body. The robot's own links (occluder) are not such a strip."""
     candidates = neither if occluder is None else cv2.bitwise_and(neither, cv2.bitwise_not(_u8(occluder)))
-    counts = []
-    for own, other, tolerance in ((distances[0], distances[1], tolerances[0]),
-                                  (distances[1], distances[0], tolerances[1])):
-        nearer = cv2.add(own, int(params.vote_margin))
-        looks = cv2.bitwise_and(cv2.bitwise_and(candidates, _at_most(own, tolerance)),
-                                cv2.compare(other, nearer, cv2.CMP_GE))
-        if surroundings is not None:
-            looks = cv2.bitwise_and(looks, cv2.compare(surroundings, nearer, cv2.CMP_GE))
-        counts.append(cv2.countNonZero(_open(looks, 2)))
-    return counts[0], counts[1]
+    nearer = cv2.add(own, int(params.vote_margin))
+    looks = cv2.bitwise_and(cv2.bitwise_and(candidates, _at_most(own, tolerance)),
+                            cv2.compare(other, nearer, cv2.CMP_GE))
+    if surroundings is not None:
+        looks = cv2.bitwise_and(looks, cv2.compare(surroundings, nearer, cv2.CMP_GE))
+    return cv2.countNonZero(_open(looks, 2))
 
 
 def _sides_that_look_like_themselves(relation: Relation, masks: dict[PixelLabel, np.ndarray],
