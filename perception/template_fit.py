@@ -59,7 +59,7 @@ def beyond_palette(own: tuple[np.ndarray, np.ndarray], image: np.ndarray, palett
     if len(palette) == 0 or ys.size == 0:
         return own
     seen = image[ys, xs].astype(np.float32)
-    nearest = np.min(np.abs(seen[:, None, :] - palette[None]).sum(axis=2), axis=1)
+    nearest = colour.l1(seen[:, None, :] - palette[None]).min(axis=1)
     keep = nearest > params.palette_tolerance
     return ys[keep], xs[keep]
 
