@@ -408,15 +408,15 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
         undecided_px = cv2.countNonZero(_open(masks[PixelLabel.AMBIGUOUS], params.coherence_px))
         votes = (overlap_px - count[PixelLabel.BOUNDARY], count[PixelLabel.VOTE_A], count[PixelLabel.VOTE_B])
         raw = (raw_a_px, raw_b_px)
-        relation, conclusive = _decide(*votes, raw, raw, undecided_px, params)
+        relation, conclusive = _decide(*votes, raw, undecided_px, params)
         if conclusive and relation in (Relation.ONE_WAY_UP, Relation.ONE_WAY_DOWN):
             # Only a sure one-way verdict can be made unsure by a strip of its unseen side.
             unseen = 1 if relation is Relation.ONE_WAY_UP else 0
-            beside_px = _beside_third_body(masks[PixelLabel.NEITHER], distances[unseen], distances[1 - unseen],
-                                           (fit_a.tolerance, fit_b.tolerance)[unseen], palette_distance, occluder,
-                                           params)
-            thin = (raw_a_px, max(raw_b_px, beside_px)) if unseen else (max(raw_a_px, beside_px), raw_b_px)
-            relation, conclusive = _decide(*votes, thin, raw, undecided_px, params)
+            beside = [0, 0]
+            beside[unseen] = _beside_third_body(masks[PixelLabel.NEITHER], distances[unseen], distances[1 - unseen],
+                                                (fit_a.tolerance, fit_b.tolerance)[unseen], palette_distance,
+                                                occluder, params)
+            relation, conclusive = _decide(*votes, raw, undecided_px, params, (beside[0], beside[1]))
         return masks, count, (relation, conclusive)
 
     masks, count, (relation, conclusive) = classify_and_decide()
@@ -629,14 +629,15 @@ def _u8(condition: np.ndarray) -> np.ndarray:
     return condition.view(np.uint8) * np.uint8(255)
 
 
-def _decide(usable_px: int, votes_a: int, votes_b: int, thin: tuple[int, int], raw: tuple[int, int],
-            undecided_px: int, params: HierarchyParams) -> tuple[Relation, bool]:
+def _decide(usable_px: int, votes_a: int, votes_b: int, raw: tuple[int, int], undecided_px: int,
+            params: HierarchyParams, beside: tuple[int, int] = (0, 0)) -> tuple[Relation, bool]:
     """Relation from the vote counts; second value: whether the evidence was conclusive.
 
-    thin: per side, the larger of its votes before the opening and its pixels beside a third
-    body (_beside_third_body); raw: its votes before the opening; undecided_px: ambiguous
-    pixels that survive the coherence opening. A one-way verdict says the other side does not
-    show; it is inconclusive when as many pixels as a side needs could be that side: coherent
+    raw: per side, its votes before the opening; undecided_px: ambiguous pixels that survive the
+    coherence opening; beside: per side, its pixels beside a third body (_beside_third_body). A
+    side's thin evidence is the larger of its raw votes and its pixels beside. A one-way verdict
+    says the other side does not show; it is inconclusive when as many pixels as a side needs
+    could be that side: coherent
     pixels matching both templates, or other_side_share of it in the other side's thin evidence
     (a strip too thin to survive the opening: a file's lip seen from afar, a sheet's edge beside
     a bar). An overlap with usable pixels, but fewer than min_overlap_px, is inconclusive; its
@@ -644,7 +645,7 @@ def _decide(usable_px: int, votes_a: int, votes_b: int, thin: tuple[int, int], r
     if usable_px == 0:  # contact: the regions meet within the margin
         return Relation.INDEPENDENT, True
     raw_a, raw_b = raw
-    thin_a, thin_b = thin
+    thin_a, thin_b = max(raw_a, beside[0]), max(raw_b, beside[1])
     needed = _side_needs(votes_a + votes_b, params)
     a_seen, b_seen = votes_a >= needed, votes_b >= needed
     other_needed = params.other_side_share * needed
