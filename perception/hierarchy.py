@@ -20,8 +20,10 @@ evidence:
 2. Each template is brought onto the frame from the pixels only its object covers, but those
    the colours seen just around the pair explain (a bar across them that reaches beyond): a
    per-channel light gain (robust to a third object hiding most of them), the shift of up to
-   ``boundary_margin_px`` that best aligns its texture there, and a tolerance — how far its own
-   pixels stay from it (``tolerance_factor`` times their median distance). A template too
+   ``boundary_margin_px`` that best aligns its texture there and its outline (a plain sheet
+   has only its outline to go by: the pixels along it that the moved region leaves uncovered
+   should look like the surroundings, those it covers like the template), and a tolerance —
+   how far its own pixels stay from it (``tolerance_factor`` times their median distance). A template too
    hidden to measure one borrows the other's, with a margin (``borrowed_tolerance``). Each
    region then moves with its template's shift, and R_AB is taken of the moved regions: a
    region is misregistered with its print, and two regions each off by the margin along a
@@ -44,8 +46,9 @@ evidence:
    ``coherence_px``), and a side of the pair has evidence when its coherent votes reach
    ``min_side_votes_px`` pixels and ``min_side_fraction`` of all coherent votes. A one-way
    verdict (one side seen, the other not) is conclusive only if what could be the other side
-   is less than a side needs: the pixels that matched both templates without deciding, as
-   coherent as votes, and the other side's votes before the opening (a thin strip of it: less
+   is less than a side needs: the pixels that matched both templates without deciding, and
+   those where the two templates look alike (near shades, the other side may show there
+   unseen), as coherent as votes, and the other side's votes before the opening (a thin strip of it: less
    than ``other_side_share`` of a side's need, as the opening and the margin eat most of one),
    and as few pixels that match neither over their patch but look like the other side one by
    one, in pairs (a strip two pixels wide beside a third body, whose patches are mostly it).
@@ -148,6 +151,8 @@ class HierarchyParams:
     min_gain_samples:      pixels an object must show of its own to measure its gain, shift and
                            tolerance. Default 30.
     max_gain_samples:      at most this many pixels per object are read for them. Default 400.
+    max_edge_samples:      ... and at most this many along its outline, for its shift. Default
+                           200: 100 and 800 aligned as many templates on the rendered sets.
     gain_candidates:       single-pixel gains tried as the scene's light. Default 16.
     gain_inlier_tolerance: a pixel is explained by a gain if image and lit template differ by at
                            most this; tighter than match_tolerance, so that a grey arm is not
@@ -168,8 +173,9 @@ class HierarchyParams:
                            this times the other's measured one (0: match_tolerance stands).
                            Default 1.5: at match_tolerance a pale grey bar 53 grey levels from a
                            hidden pale sheet passed for it.
-    shift_gain:            a template is shifted only if that lowers its own pixels' mean
-                           distance by at least this: flat regions do not say. Default 0.5.
+    shift_gain:            a template is shifted only if that lowers the mean cost of its own
+                           and outline pixels by at least this (template_fit.fit_template): noise
+                           does not move it. Default 0.5.
     surroundings_px:       the ring, (first, last) pixels beyond both regions, whose colours are
                            those of a third object [px]. Default (6, 14): past a misregistered
                            edge, and near enough to see an arm that reaches across.
@@ -210,6 +216,7 @@ class HierarchyParams:
     min_side_fraction: float = 0.03
     min_gain_samples: int = 30
     max_gain_samples: int = 400
+    max_edge_samples: int = 200
     gain_candidates: int = 16
     gain_inlier_tolerance: float = 45.0
     gain_limits: tuple[float, float] = (0.6, 1.6)
@@ -233,7 +240,7 @@ class HierarchyParams:
 
     def __post_init__(self) -> None:
         for name in ("boundary_margin_px", "coherence_px", "min_overlap_px", "min_side_votes_px",
-                     "min_gain_samples", "max_gain_samples", "gain_candidates", "patch_px",
+                     "min_gain_samples", "max_gain_samples", "max_edge_samples", "gain_candidates", "patch_px",
                      "wide_patch_px", "palette_size", "palette_samples", "mutual_depth_px"):
             value = getattr(self, name)
             if not isinstance(value, (int, np.integer)) or value < 0:
@@ -296,10 +303,10 @@ class HierarchyResult:
     conclusive:  False when the overlap was large enough but no side had evidence (the relation
                  is then the plain majority of whatever votes there were, or independent), or
                  when one side had evidence and as many pixels as a side needs could be the
-                 other (undecided, its votes too thin to be coherent, or a strip of it
-                 beside a third body); the relation is
-                 then the side seen. Also False for a mutual verdict a side of which does
-                 not show deeper than mutual_depth_px inside the other's region.
+                 other (undecided, alike, its votes too thin to be coherent, or a strip of
+                 it beside a third body); the relation is then the side seen. Also False
+                 for a mutual verdict a side of which does not show deeper than
+                 mutual_depth_px inside the other's region.
     gain_a / gain_b: per-channel light gain (image / template) applied to each template.
     shift_a_yx / shift_b_yx: the shift each template was compared at (its pixel (y + dy, x + dx)
                  with the frame's (y, x)) [px].
@@ -354,8 +361,8 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
     body (the robot's own links, drawn from its model at its measured joints): they match
     neither template, however alike their colours. Raises ValueError naming the argument when a
     shape or dtype is wrong. Work is confined to the bounding box of R_A ∩ R_B (plus the
-    margin), apart from samples of each object's own pixels (its light, shift and tolerance) and
-    of a ring around both regions (the colours of what surrounds them).
+    margin), apart from samples of each object's own pixels and outline (its light, shift and
+    tolerance) and of a ring around both regions (the colours of what surrounds them).
     """
     _check_inputs(image, view_a, view_b)
     if occluder_mask is not None and (occluder_mask.shape != image.shape[:2] or occluder_mask.dtype != bool):
@@ -365,13 +372,15 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
         return _no_overlap_result()
 
     palette = surroundings.palette(image, view_a.mask | view_b.mask, occluder_mask, params)
-    own_a = template_fit.beyond_palette(template_fit.own_samples(view_a, view_b.mask, params.max_gain_samples),
-                                        image, palette, params)
-    own_b = template_fit.beyond_palette(template_fit.own_samples(view_b, view_a.mask, params.max_gain_samples),
-                                        image, palette, params)
+    all_own_a = template_fit.own_samples(view_a, view_b.mask, params.max_gain_samples)
+    all_own_b = template_fit.own_samples(view_b, view_a.mask, params.max_gain_samples)
+    own_a = template_fit.beyond_palette(all_own_a, image, palette, params)
+    own_b = template_fit.beyond_palette(all_own_b, image, palette, params)
     gain_a, gain_b = template_fit.light_gains(image, ((view_a, own_a), (view_b, own_b)), params)
-    fit_a = template_fit.fit_template(image, view_a, own_a, gain_a, params)
-    fit_b = template_fit.fit_template(image, view_b, own_b, gain_b, params)
+    outline_a = template_fit.outline_samples(image, view_a, view_b.mask, all_own_a, palette, params)
+    outline_b = template_fit.outline_samples(image, view_b, view_a.mask, all_own_b, palette, params)
+    fit_a = template_fit.fit_template(image, view_a, own_a, gain_a, params, outline_a, palette)
+    fit_b = template_fit.fit_template(image, view_b, own_b, gain_b, params, outline_b, palette)
     fit_a, fit_b = (template_fit.borrow_tolerance(fit_a, fit_b, params),
                     template_fit.borrow_tolerance(fit_b, fit_a, params))
     # A region is misregistered with its template, so it moves with the shift its print was
@@ -404,8 +413,10 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
                                               (fit_a.tolerance, fit_b.tolerance), params, occluder,
                                               palette_distance, rivals, (pixels, lit_a, lit_b))
         count = {label: cv2.countNonZero(mask) for label, mask in masks.items()}
-        # Undecided pixels in a patch a side's vote could fill: what a one-way verdict cannot rule out.
-        undecided_px = cv2.countNonZero(_open(masks[PixelLabel.AMBIGUOUS], params.coherence_px))
+        # Pixels that cannot say which object shows, in a patch a side's vote could fill: what a
+        # one-way verdict cannot rule out.
+        undecided = cv2.bitwise_or(masks[PixelLabel.AMBIGUOUS], masks[PixelLabel.ALIKE])
+        undecided_px = cv2.countNonZero(_open(undecided, params.coherence_px))
         votes = (overlap_px - count[PixelLabel.BOUNDARY], count[PixelLabel.VOTE_A], count[PixelLabel.VOTE_B])
         raw = (raw_a_px, raw_b_px)
         relation, conclusive = _decide(*votes, raw, undecided_px, params)
@@ -633,12 +644,12 @@ def _decide(usable_px: int, votes_a: int, votes_b: int, raw: tuple[int, int], un
             params: HierarchyParams, beside: tuple[int, int] = (0, 0)) -> tuple[Relation, bool]:
     """Relation from the vote counts; second value: whether the evidence was conclusive.
 
-    raw: per side, its votes before the opening; undecided_px: ambiguous pixels that survive the
-    coherence opening; beside: per side, its pixels beside a third body (_beside_third_body). A
+    raw: per side, its votes before the opening; undecided_px: ambiguous and alike pixels that
+    survive the coherence opening; beside: per side, its pixels beside a third body (_beside_third_body). A
     side's thin evidence is the larger of its raw votes and its pixels beside. A one-way verdict
     says the other side does not show; it is inconclusive when as many pixels as a side needs
-    could be that side: coherent
-    pixels matching both templates, or other_side_share of it in the other side's thin evidence
+    could be that side: coherent pixels matching both templates or where the templates look
+    alike, or other_side_share of it in the other side's thin evidence
     (a strip too thin to survive the opening: a file's lip seen from afar, a sheet's edge beside
     a bar). An overlap with usable pixels, but fewer than min_overlap_px, is inconclusive; its
     relation is the majority of the raw votes."""

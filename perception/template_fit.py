@@ -10,6 +10,7 @@ import functools
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
+import cv2
 import numpy as np
 
 from perception import colour
@@ -49,19 +50,23 @@ def own_samples(view: ObjectView, other_mask: np.ndarray | None,
 
 def beyond_palette(own: tuple[np.ndarray, np.ndarray], image: np.ndarray, palette: np.ndarray,
                    params: HierarchyParams) -> tuple[np.ndarray, np.ndarray]:
-    """The own samples (rows, columns) farther than ``palette_tolerance`` from every colour of the
-    surroundings' palette (perception.surroundings): a third body that crosses an object's own
-    pixels and reaches beyond the pair is not that object, and a dark sheet under a grey bar takes
-    almost any gain at the bar's pixels. With fewer than ``min_gain_samples`` left, the object is
-    lit and matched as one too hidden to measure its own (so is an object of the table's colour:
-    its pixels cannot be told from the table's)."""
+    """The samples (rows, columns) farther than ``palette_tolerance`` from every colour of the
+    palette (the surroundings', perception.surroundings, or those of them covering_colours finds).
+    Of an object's own samples: a third body that crosses its own pixels and reaches beyond the
+    pair is not that object, and a dark sheet under a grey bar takes almost any gain at the bar's
+    pixels. With fewer than ``min_gain_samples`` left, the object is lit and matched as one too
+    hidden to measure its own (so is an object of the table's colour: its pixels cannot be told
+    from the table's). Of its outline's: a bar across the outline says nothing of where it is."""
     ys, xs = own
     if len(palette) == 0 or ys.size == 0:
         return own
-    seen = image[ys, xs].astype(np.float32)
-    nearest = colour.l1(seen[:, None, :] - palette[None]).min(axis=1)
-    keep = nearest > params.palette_tolerance
+    keep = _palette_distance(image[ys, xs].astype(np.float32), palette) > params.palette_tolerance
     return ys[keep], xs[keep]
+
+
+def _palette_distance(seen: np.ndarray, palette: np.ndarray) -> np.ndarray:
+    """Each colour's (Nx3) L1 distance to the nearest of the palette's (Kx3)."""
+    return colour.l1(seen[:, None, :] - palette[None]).min(axis=1)
 
 
 # A channel of a template darker than this gives no ratio worth reading (sensor noise of a few
@@ -156,24 +161,78 @@ def _residuals_under(gains: np.ndarray, seen: np.ndarray, expected: np.ndarray) 
     return total
 
 
+def edge_samples(view: ObjectView, other_mask: np.ndarray | None, margin_px: int,
+                 max_samples: int) -> tuple[np.ndarray, np.ndarray]:
+    """Rows and columns of up to ``max_samples`` pixels within ``margin_px`` of the region's
+    outline, either side of it, evenly spaced in raster order — every pixel counts, for a grid
+    of stride 2 cannot tell an outline from one a pixel off — but none within ``margin_px`` of
+    the other's region: where the two meet, either object may show."""
+    square = np.ones((2 * margin_px + 1, 2 * margin_px + 1), np.uint8)
+    band = cv2.morphologyEx(view.mask.view(np.uint8), cv2.MORPH_GRADIENT, square)  # 0/1: dilated but not eroded
+    if other_mask is not None:
+        band = cv2.subtract(band, cv2.dilate(other_mask.view(np.uint8), square))
+    # OpenCV lists a mask's pixels in raster order at a twentieth of np.nonzero's time.
+    points_xy = cv2.findNonZero(band)
+    if points_xy is None:
+        return np.zeros(0, np.intp), np.zeros(0, np.intp)
+    points_xy = points_xy.reshape(-1, 2)  # Nx1x2 or Nx2, as the OpenCV version has it
+    picked = points_xy[colour.evenly_spaced(len(points_xy), max_samples)]
+    return picked[:, 1].astype(np.intp), picked[:, 0].astype(np.intp)
+
+
+def covering_colours(image: np.ndarray, view: ObjectView, own: tuple[np.ndarray, np.ndarray], palette: np.ndarray,
+                     params: HierarchyParams) -> np.ndarray:
+    """The palette's colours (Kx3) that lie over the object: nearest, within palette_tolerance, to
+    at least palette_share of its own samples (own_samples, before beyond_palette) farther than
+    boundary_margin_px inside its region. A bar across a sheet shows there; the table does not."""
+    ys, xs = own
+    if len(palette) == 0 or ys.size == 0:
+        return palette[:0]
+    margin = params.boundary_margin_px
+    inner = cv2.erode(view.mask.view(np.uint8), np.ones((2 * margin + 1, 2 * margin + 1), np.uint8))[ys, xs] > 0
+    distances = colour.l1(image[ys[inner], xs[inner]].astype(np.float32)[:, None, :] - palette[None])
+    explained = distances.min(axis=1) <= params.palette_tolerance
+    counts = np.bincount(distances.argmin(axis=1)[explained], minlength=len(palette))
+    return palette[counts >= max(1.0, params.palette_share * np.count_nonzero(inner))]
+
+
+def outline_samples(image: np.ndarray, view: ObjectView, other_mask: np.ndarray, own: tuple[np.ndarray, np.ndarray],
+                    palette: np.ndarray, params: HierarchyParams) -> tuple[np.ndarray, np.ndarray]:
+    """The pixels along the object's outline that say where it is (rows, columns): edge_samples
+    but those of a colour that lies over the object (covering_colours; ``own``: its own samples
+    before beyond_palette). Uncovered, a bar's pixels match the palette; covered, not the
+    template: a bar across the outline would pull the region off it."""
+    edge = edge_samples(view, other_mask, params.boundary_margin_px, params.max_edge_samples)
+    return beyond_palette(edge, image, covering_colours(image, view, own, palette, params), params)
+
+
 def fit_template(image: np.ndarray, view: ObjectView, own: tuple[np.ndarray, np.ndarray], gain: np.ndarray,
-                 params: HierarchyParams) -> TemplateFit:
+                 params: HierarchyParams, edge: tuple[np.ndarray, np.ndarray] | None = None,
+                 palette: np.ndarray | None = None) -> TemplateFit:
     """Shift, gain and tolerance of ``view``'s template from the pixels only it covers (``own``:
-    their rows and columns, own_samples).
+    their rows and columns, own_samples) and those along its outline (``edge``, edge_samples).
 
     The shift is the one of the (2m+1)² shifts, m = boundary_margin_px, whose truncated L1
-    residual over those pixels is least (no shift unless one is better by ``shift_gain`` grey
-    levels a pixel: flat regions do not say). The tolerance is ``tolerance_factor`` times the
-    median residual there, at least ``min_match_tolerance``. With fewer than ``min_gain_samples``
-    such pixels (an object inside the other's region), the shift is fitted over its whole region
-    (the other object shows over part of it, which no shift explains) and the tolerance is
-    ``match_tolerance``, not measured (borrow_tolerance may replace it).
+    cost over those pixels is least (no shift unless one is better by ``shift_gain`` grey
+    levels a pixel). A pixel the shifted region covers costs its distance to the lit template;
+    one it leaves uncovered, its distance to the nearest colour seen around the pair
+    (``palette``, perception.surroundings: the table, a bar; without one, the truncation). So
+    a plain sheet is aligned by its outline — a region and its print come from one projection
+    and are off together — and a region moved over the table pays for the table it claims.
+    The tolerance is ``tolerance_factor`` times the median residual over the own pixels, at
+    least ``min_match_tolerance``. With fewer than ``min_gain_samples`` own pixels (an object
+    inside the other's region), its whole region stands for them (the other object shows over
+    part of it, which no shift explains) and the tolerance is ``match_tolerance``, not measured
+    (borrow_tolerance may replace it).
     """
     ys, xs = own
     alone = ys.size >= params.min_gain_samples
     if not alone:  # inside the other's region: its whole region, where it shows in part
         ys, xs = own_samples(view, None, params.max_gain_samples)
     height, width = view.mask.shape
+    own_count = ys.size
+    if edge is not None:
+        ys, xs = np.concatenate([ys, edge[0]]), np.concatenate([xs, edge[1]])
     seen = image[ys, xs].astype(np.float32)
     truncation = 2.0 * params.gain_inlier_tolerance
     margin = params.boundary_margin_px
@@ -183,14 +242,17 @@ def fit_template(image: np.ndarray, view: ObjectView, own: tuple[np.ndarray, np.
     # One gather from the flattened template: twice as fast as indexing it by rows and columns.
     expected = np.take(view.appearance.reshape(-1, 3), rows * width + cols, axis=0).astype(np.float32)
     residuals = colour.l1(seen[None] - gain * expected)
-    costs = np.minimum(residuals, truncation).mean(axis=1).tolist()
+    on = np.take(view.mask.reshape(-1), rows * width + cols)
+    off = np.full(len(seen), truncation, np.float32) if palette is None or len(palette) == 0 else \
+        np.minimum(_palette_distance(seen, palette), truncation)
+    costs = np.where(on, np.minimum(residuals, truncation), off[None]).mean(axis=1).tolist()
     # Shifts nearest zero come first; a farther one must be better by shift_gain to be taken.
     best = 0
     for index in range(1, len(costs)):
         if costs[index] < costs[best] - params.shift_gain:
             best = index
     best_shift = (int(shifts[best, 0]), int(shifts[best, 1]))
-    best_residual = residuals[best]
+    best_residual = residuals[best, :own_count]
     inliers = best_residual[best_residual <= params.gain_inlier_tolerance]
     if not alone or inliers.size < params.min_gain_samples:
         return TemplateFit(best_shift, gain, params.match_tolerance, tolerance_measured=False)

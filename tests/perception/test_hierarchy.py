@@ -371,6 +371,37 @@ def test_printed_templates_are_aligned_on_their_own_pixels():
     assert result.shift_a_yx == (1, -2) and result.shift_b_yx == (-2, 0)  # as each view is off
 
 
+@pytest.mark.parametrize("shift_a, shift_b", [((2, -2), (-2, 1)), ((-2, 2), (2, 2)), ((1, -2), (-2, -1))])
+def test_sheets_printed_only_where_they_overlap_are_aligned_by_their_outlines(shift_a, shift_b):
+    """Each sheet's own pixels are plain paper, which matches its template at any shift; the
+    outlines line each region and its print up, so every usable pixel votes for the top sheet."""
+    rng = np.random.default_rng(0)
+    paper_a = flat_view(RED_SHEET.mask, np.array([220, 190, 200], np.uint8))
+    paper_b = flat_view(GREEN_SHEET.mask, np.array([205, 200, 215], np.uint8))
+    for paper in (paper_a, paper_b):  # marks inside the overlap, rows 50-80, columns 60-100
+        for _ in range(12):
+            top, left = int(rng.integers(52, 75)), int(rng.integers(62, 94))
+            paper.appearance[top:top + 3, left:left + 4] = (40, 30, 30)
+    image = with_noise(compose(paper_b, paper_a), rng, 8.0)
+    result = estimate_hierarchy(image, shifted(paper_a, *shift_a), shifted(paper_b, *shift_b))
+    assert (result.shift_a_yx, result.shift_b_yx) == (shift_a, shift_b)
+    assert result.relation is Relation.ONE_WAY_UP and result.conclusive
+    assert result.votes_a_px == result.usable_px
+
+
+def test_where_the_templates_look_alike_the_hidden_side_may_show_so_one_way_is_unsure():
+    """Two papers 6 grey levels apart, A's one mark over B: the mark says A is on top there,
+    but B could show anywhere else in the overlap unseen, so A over B cannot be concluded."""
+    paper_a = flat_view(RED_SHEET.mask, np.array([220, 190, 200], np.uint8))
+    paper_a.appearance[60:70, 70:80] = (40, 30, 30)
+    paper_b = flat_view(GREEN_SHEET.mask, np.array([222, 192, 202], np.uint8))
+    image = with_noise(compose(paper_b, paper_a), np.random.default_rng(8), 8.0)
+    result = estimate_hierarchy(image, paper_a, paper_b)
+    assert result.relation is Relation.ONE_WAY_UP and result.votes_a_px > 0
+    assert result.ignored_px["alike"] >= 10 * HierarchyParams().min_side_votes_px
+    assert not result.conclusive
+
+
 def test_third_body_like_a_sheet_but_reaching_beyond_the_pair_does_not_vote():
     """A bar the colour of B's paper lies across A (which is on top) and out past both regions:
     the colours around the pair explain it as well as B does, so it is no evidence of B."""

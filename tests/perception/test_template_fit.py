@@ -5,8 +5,18 @@ import numpy as np
 import pytest
 
 from perception import template_fit
-from perception.hierarchy import HierarchyParams
-from tests.perception.synthetic import ARM_RGB, GREEN_RGB, RED_RGB, compose, flat_view, rectangle, with_noise
+from perception.hierarchy import HierarchyParams, ObjectView
+from tests.perception.synthetic import (
+    ARM_RGB,
+    GREEN_RGB,
+    RED_RGB,
+    TABLE_RGB,
+    compose,
+    flat_view,
+    rectangle,
+    shifted,
+    with_noise,
+)
 
 RED_SHEET = flat_view(rectangle(20, 80, 20, 100), RED_RGB)
 GREEN_SHEET = flat_view(rectangle(50, 110, 60, 140), GREEN_RGB)
@@ -82,6 +92,84 @@ def test_a_template_off_by_a_pixel_is_shifted_back_and_its_tolerance_measured():
     fit = template_fit.fit_template(image, template, own, np.ones(3), params)
     assert fit.shift_yx == (0, -1)
     assert params.min_match_tolerance <= fit.tolerance < params.match_tolerance
+
+
+def test_edge_samples_lie_along_the_outline_either_side_but_not_where_the_other_region_meets_it():
+    ys, xs = template_fit.edge_samples(RED_SHEET, GREEN_SHEET.mask, 2, 10_000)
+    inside = RED_SHEET.mask[ys, xs]
+    assert inside.any() and not inside.all()  # both sides of the outline
+    rows_off, cols_off = np.minimum(np.abs(ys - 20), np.abs(ys - 79)), np.minimum(np.abs(xs - 20), np.abs(xs - 99))
+    assert (np.minimum(rows_off, cols_off) <= 2).all()  # the sheet covers rows 20-79, columns 20-99
+    assert not ((ys >= 48) & (xs >= 58)).any()  # within the margin of the green sheet's region
+    assert len(template_fit.edge_samples(RED_SHEET, None, 2, 100)[0]) == 100
+
+
+@pytest.mark.parametrize("shift_yx", [(2, -1), (-1, 2), (1, 1), (-2, -2)])
+def test_a_plain_sheet_off_with_its_region_is_aligned_by_its_outline(shift_yx):
+    """A plain sheet's own pixels match its template at every shift; its outline does not: the
+    region moved back over the sheet covers no table and leaves none of the sheet uncovered."""
+    sheet = flat_view(rectangle(30, 90, 40, 120), RED_RGB)
+    image = with_noise(compose(sheet), np.random.default_rng(6), 8.0)
+    view = shifted(sheet, *shift_yx)
+    params = HierarchyParams()
+    own = template_fit.own_samples(view, None, params.max_gain_samples)
+    edge = template_fit.edge_samples(view, None, params.boundary_margin_px, params.max_gain_samples)
+    palette = np.array([TABLE_RGB], np.float32)
+    assert template_fit.fit_template(image, view, own, np.ones(3), params, edge, palette).shift_yx == shift_yx
+    assert template_fit.fit_template(image, view, own, np.ones(3), params).shift_yx == (0, 0)
+
+
+@pytest.mark.parametrize("shift_yx", [(0, 2), (1, 1), (-1, 2)])
+def test_an_outline_seen_on_one_side_aligns_the_sheet_both_ways_as_the_table_it_would_claim_counts(shift_yx):
+    """The red sheet's left part lies under the green one, so its outline shows on the right
+    only. Without the surroundings' colours a table pixel the region leaves uncovered costs the
+    truncation, as much as one it covers: nothing says which way along x the region is off."""
+    red = flat_view(rectangle(30, 90, 40, 120), RED_RGB)
+    green = flat_view(rectangle(20, 100, 10, 70), GREEN_RGB)
+    image = with_noise(compose(red, green), np.random.default_rng(7), 8.0)
+    view = shifted(red, *shift_yx)
+    params = HierarchyParams()
+    own = template_fit.own_samples(view, green.mask, params.max_gain_samples)
+    edge = template_fit.edge_samples(view, green.mask, params.boundary_margin_px, params.max_gain_samples)
+    palette = np.array([TABLE_RGB], np.float32)
+    assert template_fit.fit_template(image, view, own, np.ones(3), params, edge, palette).shift_yx == shift_yx
+    unaligned = template_fit.fit_template(image, view, own, np.ones(3), params, edge).shift_yx
+    assert unaligned[1] == 0  # no palette: every uncovered pixel costs the truncation, table or not
+
+
+def barred_sheet(rng: np.random.Generator) -> tuple[np.ndarray, ObjectView]:
+    """A plain red sheet with a grey bar down its left edge and another along its top, both
+    reaching past it, on the table."""
+    sheet = flat_view(rectangle(30, 90, 40, 120), RED_RGB)
+    image = compose(sheet)
+    image[rectangle(20, 100, 30, 60)] = ARM_RGB
+    image[rectangle(20, 40, 30, 130)] = ARM_RGB
+    return with_noise(image, rng, 8.0), sheet
+
+
+def test_the_colours_covering_an_object_are_those_of_the_surroundings_seen_well_inside_it():
+    image, sheet = barred_sheet(np.random.default_rng(0))
+    params = HierarchyParams()
+    palette = np.array([TABLE_RGB, ARM_RGB], np.float32)
+    own = template_fit.own_samples(shifted(sheet, 2, -2), None, params.max_gain_samples)
+    covering = template_fit.covering_colours(image, shifted(sheet, 2, -2), own, palette, params)
+    assert covering.tolist() == [ARM_RGB.tolist()]  # not the table, though a region 2 px off shows some
+
+
+@pytest.mark.parametrize("shift_yx", [(1, 2), (-2, 1), (2, -2)])
+def test_a_bar_across_a_sheets_outline_does_not_pull_its_region_off_it(shift_yx):
+    """The bar's pixels match the palette, so uncovered they cost little, and covered they do
+    not match the sheet: left in, the outline under the bars would pull the region off them."""
+    image, sheet = barred_sheet(np.random.default_rng(1))
+    view = shifted(sheet, *shift_yx)
+    params = HierarchyParams()
+    palette = np.array([TABLE_RGB, ARM_RGB], np.float32)
+    all_own = template_fit.own_samples(view, None, params.max_gain_samples)
+    own = template_fit.beyond_palette(all_own, image, palette, params)
+    outline = template_fit.outline_samples(image, view, np.zeros_like(view.mask), all_own, palette, params)
+    assert template_fit.fit_template(image, view, own, np.ones(3), params, outline, palette).shift_yx == shift_yx
+    edge = template_fit.edge_samples(view, None, params.boundary_margin_px, params.max_edge_samples)
+    assert template_fit.fit_template(image, view, own, np.ones(3), params, edge, palette).shift_yx != shift_yx
 
 
 def test_shifts_come_nearest_zero_first_in_row_major_order_among_equals_and_cannot_be_changed():
