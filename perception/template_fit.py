@@ -167,17 +167,25 @@ def edge_samples(view: ObjectView, other_mask: np.ndarray | None, margin_px: int
     outline, either side of it, evenly spaced in raster order — every pixel counts, for a grid
     of stride 2 cannot tell an outline from one a pixel off — but none within ``margin_px`` of
     the other's region: where the two meet, either object may show."""
+    left, top, box_width, box_height = cv2.boundingRect(view.mask.view(np.uint8))
+    if box_width == 0:
+        return np.zeros(0, np.intp), np.zeros(0, np.intp)
+    # The region's box grown by twice the margin: the band's pixels, and the zeros its erosion needs.
+    height, width = view.mask.shape
+    y0, x0 = max(top - 2 * margin_px, 0), max(left - 2 * margin_px, 0)
+    y1, x1 = min(top + box_height + 2 * margin_px, height), min(left + box_width + 2 * margin_px, width)
     square = np.ones((2 * margin_px + 1, 2 * margin_px + 1), np.uint8)
-    band = cv2.morphologyEx(view.mask.view(np.uint8), cv2.MORPH_GRADIENT, square)  # 0/1: dilated but not eroded
+    band = cv2.morphologyEx(view.mask[y0:y1, x0:x1].view(np.uint8), cv2.MORPH_GRADIENT, square)  # 0/1
     if other_mask is not None:
-        band = cv2.subtract(band, cv2.dilate(other_mask.view(np.uint8), square))
+        band = cv2.subtract(band, cv2.dilate(other_mask[y0:y1, x0:x1].view(np.uint8), square,
+                                             borderType=cv2.BORDER_REPLICATE))
     # OpenCV lists a mask's pixels in raster order at a twentieth of np.nonzero's time.
     points_xy = cv2.findNonZero(band)
     if points_xy is None:
         return np.zeros(0, np.intp), np.zeros(0, np.intp)
     points_xy = points_xy.reshape(-1, 2)  # Nx1x2 or Nx2, as the OpenCV version has it
     picked = points_xy[colour.evenly_spaced(len(points_xy), max_samples)]
-    return picked[:, 1].astype(np.intp), picked[:, 0].astype(np.intp)
+    return picked[:, 1].astype(np.intp) + y0, picked[:, 0].astype(np.intp) + x0
 
 
 def covering_colours(image: np.ndarray, view: ObjectView, own: tuple[np.ndarray, np.ndarray], palette: np.ndarray,
@@ -188,8 +196,11 @@ def covering_colours(image: np.ndarray, view: ObjectView, own: tuple[np.ndarray,
     ys, xs = own
     if len(palette) == 0 or ys.size == 0:
         return palette[:0]
-    margin = params.boundary_margin_px
-    inner = cv2.erode(view.mask.view(np.uint8), np.ones((2 * margin + 1, 2 * margin + 1), np.uint8))[ys, xs] > 0
+    height, width = view.mask.shape
+    square = shifts_nearest_first(params.boundary_margin_px)  # a sample is inner if its whole square is in
+    rows = np.clip(ys[None] + square[:, :1], 0, height - 1)
+    cols = np.clip(xs[None] + square[:, 1:], 0, width - 1)
+    inner = np.take(view.mask.reshape(-1), rows * width + cols).all(axis=0)
     distances = colour.l1(image[ys[inner], xs[inner]].astype(np.float32)[:, None, :] - palette[None])
     explained = distances.min(axis=1) <= params.palette_tolerance
     counts = np.bincount(distances.argmin(axis=1)[explained], minlength=len(palette))
