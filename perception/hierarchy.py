@@ -22,8 +22,9 @@ evidence:
    per-channel light gain (robust to a third object hiding most of them), the shift of up to
    ``boundary_margin_px`` that best aligns its texture there and its outline (a plain sheet
    has only its outline to go by: the pixels along it that the moved region leaves uncovered
-   should look like the surroundings, those it covers like the template), and a tolerance —
-   how far its own pixels stay from it (``tolerance_factor`` times their median distance). A template too
+   should look like the surroundings, those it covers like the template; a colour seen well
+   inside the region, a bar across it, says nothing there), and a tolerance — how far its own
+   pixels stay from it (``tolerance_factor`` times their median distance). A template too
    hidden to measure one borrows the other's, with a margin (``borrowed_tolerance``). Each
    region then moves with its template's shift, and R_AB is taken of the moved regions: a
    region is misregistered with its print, and two regions each off by the margin along a
