@@ -76,12 +76,12 @@ def test_the_readme_shows_the_shipped_subtree_and_the_task_that_calls_it():
 
 def test_the_subtree_task_places_twice_the_second_time_from_what_the_first_learnt(tmp_path):
     """Seed 4: the first placing leaves the notebook 3 cm off and corrects its aim once, the
-    second starts from that aim and takes three. The tree shown in the README is this run's."""
+    second starts from that aim and needs no correction. The tree shown in the README is this run's."""
     result = run_seed("notebook_back_on_tray", 4, tmp_path)
     assert result.status == "success" and result.success_ground_truth
     places = {step: [a for a in result.attempts if a["step"] == step] for step in ("first/place", "again/place")}
     assert [a["outcome"] for a in places["first/place"]] == ["retry", "goal reached"]
-    assert [a["outcome"] for a in places["again/place"]] == ["retry", "retry", "goal reached"]
+    assert [a["outcome"] for a in places["again/place"]] == ["goal reached"]
     assert places["again/place"][0]["theta"] == places["first/place"][-1]["theta"]
     conditions = [c for c in result.checks if c["step"].endswith("there_already")]
     assert [c["step"] for c in conditions if not c["looking_again"]] == ["first/there_already", "again/there_already"]
