@@ -443,10 +443,13 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
         # Both sides seen at first, one at the second look: which is not known.
         conclusive = conclusive and relation is Relation.MUTUAL
         if relation is Relation.MUTUAL and conclusive and params.mutual_depth_px > 0:
-            # Each side must also show beyond a misplaced edge of the other's region.
+            # Each side must also show beyond a misplaced edge of the other's region, as given and
+            # as moved by its shift: a region too big at one end is not off by one translation, and
+            # the shift that lines up its other edges carries the bad end farther out.
             needed = _side_needs(count[PixelLabel.VOTE_A] + count[PixelLabel.VOTE_B], params)
-            conclusive = min(_votes_deep_inside(masks[PixelLabel.VOTE_A], mask_b, box, params.mutual_depth_px),
-                             _votes_deep_inside(masks[PixelLabel.VOTE_B], mask_a, box, params.mutual_depth_px)) \
+            conclusive = min(
+                _votes_deep_inside(masks[PixelLabel.VOTE_A], mask_b & view_b.mask, box, params.mutual_depth_px),
+                _votes_deep_inside(masks[PixelLabel.VOTE_B], mask_a & view_a.mask, box, params.mutual_depth_px)) \
                 >= needed
     if conclusive and params.side_colour_share > 0.0:
         relation, conclusive = _sides_that_look_like_themselves(

@@ -77,6 +77,20 @@ def test_a_strip_along_a_region_too_big_at_one_end_does_not_make_mutual_conclusi
     assert inside.relation is Relation.MUTUAL and inside.conclusive
 
 
+def test_a_region_too_big_at_one_end_is_judged_for_depth_as_given_not_only_as_its_shift_moves_it():
+    """The sleeve's region 4 px too long at its mouth and 1 px too long at its far end: the
+    outline's shift moves it 1 px toward the card, and then the card's strip beside the mouth
+    lies 4 px inside the moved region. A region too big at one end is not off by a translation:
+    the strip must lie deep inside the region as given too, and it does not."""
+    card = flat_view(rectangle(30, 90, 20, 120), RED_RGB)
+    sleeve = flat_view(rectangle(20, 100, 60, 150), GREEN_RGB)
+    sleeve_region = flat_view(rectangle(20, 100, 56, 151), GREEN_RGB)
+    strict = HierarchyParams(boundary_margin_px=1, mutual_depth_px=3)
+    result = estimate_hierarchy(compose(card, sleeve), sleeve_region, card, strict)
+    assert result.shift_a_yx == (0, 1)  # the region moved a pixel to its left, over the strip
+    assert result.relation is Relation.MUTUAL and not result.conclusive
+
+
 def test_hidden_masks_say_which_part_of_each_region_the_other_covers():
     image, file_a, folder_b = file_in_folder()
     hidden_a, hidden_b = estimate_hierarchy(image, file_a, folder_b).hidden_masks(image.shape[:2])
