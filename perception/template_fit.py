@@ -60,13 +60,13 @@ def beyond_palette(own: tuple[np.ndarray, np.ndarray], image: np.ndarray, palett
     ys, xs = own
     if len(palette) == 0 or ys.size == 0:
         return own
-    keep = _palette_distance(image[ys, xs].astype(np.float32), palette) > params.palette_tolerance
+    keep = _palette_distances(image[ys, xs].astype(np.float32), palette).min(axis=1) > params.palette_tolerance
     return ys[keep], xs[keep]
 
 
-def _palette_distance(seen: np.ndarray, palette: np.ndarray) -> np.ndarray:
-    """Each colour's (Nx3) L1 distance to the nearest of the palette's (Kx3)."""
-    return colour.l1(seen[:, None, :] - palette[None]).min(axis=1)
+def _palette_distances(seen: np.ndarray, palette: np.ndarray) -> np.ndarray:
+    """Each colour's (Nx3) L1 distance to each of the palette's (Kx3): NxK."""
+    return colour.l1(seen[:, None, :] - palette[None])
 
 
 # A channel of a template darker than this gives no ratio worth reading (sensor noise of a few
@@ -201,7 +201,7 @@ def covering_colours(image: np.ndarray, view: ObjectView, own: tuple[np.ndarray,
     rows = np.clip(ys[None] + square[:, :1], 0, height - 1)
     cols = np.clip(xs[None] + square[:, 1:], 0, width - 1)
     inner = np.take(view.mask.reshape(-1), rows * width + cols).all(axis=0)
-    distances = colour.l1(image[ys[inner], xs[inner]].astype(np.float32)[:, None, :] - palette[None])
+    distances = _palette_distances(image[ys[inner], xs[inner]].astype(np.float32), palette)
     explained = distances.min(axis=1) <= params.palette_tolerance
     counts = np.bincount(distances.argmin(axis=1)[explained], minlength=len(palette))
     return palette[counts >= max(1.0, params.palette_share * np.count_nonzero(inner))]
@@ -251,11 +251,12 @@ def fit_template(image: np.ndarray, view: ObjectView, own: tuple[np.ndarray, np.
     rows = np.clip(ys[None] + shifts[:, :1], 0, height - 1)
     cols = np.clip(xs[None] + shifts[:, 1:], 0, width - 1)
     # One gather from the flattened template: twice as fast as indexing it by rows and columns.
-    expected = np.take(view.appearance.reshape(-1, 3), rows * width + cols, axis=0).astype(np.float32)
+    flat = rows * width + cols
+    expected = np.take(view.appearance.reshape(-1, 3), flat, axis=0).astype(np.float32)
     residuals = colour.l1(seen[None] - gain * expected)
-    on = np.take(view.mask.reshape(-1), rows * width + cols)
+    on = np.take(view.mask.reshape(-1), flat)
     off = np.full(len(seen), truncation, np.float32) if palette is None or len(palette) == 0 else \
-        np.minimum(_palette_distance(seen, palette), truncation)
+        np.minimum(_palette_distances(seen, palette).min(axis=1), truncation)
     costs = np.where(on, np.minimum(residuals, truncation), off[None]).mean(axis=1).tolist()
     # Shifts nearest zero come first; a farther one must be better by shift_gain to be taken.
     best = 0
