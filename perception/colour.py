@@ -39,10 +39,12 @@ def lit_planes(appearance: np.ndarray, gain: np.ndarray) -> Planes:
     """The template's colour planes under the scene's light: each channel times its gain, in
     float32, rounded and saturated (cv2.convertScaleAbs: faster than a table per plane, and
     OpenCV's three-channel table is slower still)."""
-    unlit = planes(appearance)
+    lit = planes(appearance)
     if (np.abs(gain - 1.0) <= 1e-5).all():  # no change of light: the template as it is
-        return unlit
-    return tuple(cv2.convertScaleAbs(plane, alpha=float(channel_gain)) for plane, channel_gain in zip(unlit, gain))
+        return lit
+    for plane, channel_gain in zip(lit, gain):  # in place: the planes are this function's own copies
+        cv2.convertScaleAbs(plane, dst=plane, alpha=float(channel_gain))
+    return lit
 
 
 def distance(first: Planes, second: Planes) -> np.ndarray:

@@ -497,84 +497,132 @@ def _classify(overlap: np.ndarray, usable: np.ndarray, distances: tuple[np.ndarr
 
     Also returns the votes for A and for B before the coherence opening [px].
     """
-    tolerance_a, tolerance_b = tolerances
-    patch_px = params.patch_px
-    # Masks are OpenCV's 0/255 uint8 throughout. Matched: the patch's median distance within
-    # tolerance (noise-proof), and the pixel's own within twice it (a pixel of a third body
-    # beside the sheet does not pass for its neighbours).
+    # Masks are OpenCV's 0/255 uint8 throughout; each step is a function of its own, so that its
+    # intermediates are freed when it returns (a frame's fresh pages cost as much as the arithmetic).
     distance_a, distance_b = distances
-    matched_a = cv2.bitwise_and(_mostly(_at_most(distance_a, tolerance_a), patch_px),
-                                _at_most(distance_a, 2 * tolerance_a))
-    matched_b = cv2.bitwise_and(_mostly(_at_most(distance_b, tolerance_b), patch_px),
-                                _at_most(distance_b, 2 * tolerance_b))
-    pool = cv2.bitwise_and(cv2.bitwise_or(matched_a, matched_b), usable)
-    if occluder is not None:
-        pool = cv2.bitwise_and(pool, cv2.bitwise_not(_u8(occluder)))
-    if surroundings is not None:
-        # Saturated at 255, the sum compares the same: no distance exceeds 255.
-        nearer = cv2.add(cv2.min(distance_a, distance_b), int(params.vote_margin))
-        explained = _mostly(cv2.compare(surroundings, nearer, cv2.CMP_LE), patch_px)
-        pool = cv2.bitwise_and(pool, cv2.bitwise_not(explained))
-    # Patch sums against the thresholds times the count of summed pixels in each patch: the
-    # comparisons of patch means, without a division, in 16-bit integers (the thresholds are
-    # whole grey levels). The templates' contrast is theirs alone, summed over the usable
-    # pixels; the image's distances over the matched ones.
-    # Sharp: the templates' mean contrast over the usable pixels reaches min_template_contrast,
-    # i.e. the sum of (contrast - min_template_contrast) over them is not negative.
-    near_contrast = _signed_pool_sum(usable, contrast, int(params.min_template_contrast), patch_px)
-    sharp = cv2.compare(near_contrast, 0, cv2.CMP_GE)  # type: ignore[call-overload]
-    near_count = _patch_count(pool, patch_px, cv2.CV_16U)
-    near_difference = _signed_pool_sum(pool, distance_b, distance_a, patch_px)
-    decided = cv2.bitwise_and(pool, sharp)
-    near_margin = cv2.multiply(near_count, int(params.vote_margin), dtype=cv2.CV_16S)
-    raw_a = cv2.bitwise_and(cv2.bitwise_and(decided, matched_a),
-                            cv2.compare(near_difference, near_margin, cv2.CMP_GE))
-    raw_b = cv2.bitwise_and(cv2.bitwise_and(decided, matched_b),
-                            cv2.compare(near_difference, -near_margin, cv2.CMP_LE))
-    if rivals is not None:
-        near_margin = near_margin.astype(np.float32)
-        raw_a = cv2.bitwise_and(raw_a, _u8(_stands_against_shifts(
-            pool, _pool_sum(pool, distance_a, patch_px), rivals[0], patch_px, near_margin)))
-        raw_b = cv2.bitwise_and(raw_b, _u8(_stands_against_shifts(
-            pool, _pool_sum(pool, distance_b, patch_px), rivals[1], patch_px, near_margin)))
+    matched_a = _matched(distance_a, tolerances[0], params.patch_px)
+    matched_b = _matched(distance_b, tolerances[1], params.patch_px)
+    pool = _pool(matched_a, matched_b, usable, distances, params, occluder, surroundings)
+    sharp, raw_a, raw_b = _near_votes(pool, usable, distances, contrast, (matched_a, matched_b), params, rivals)
+    del matched_a, matched_b
     # The wide patches, only where the near ones leave something: most pairs need none.
     contrasted = sharp
-    voted = cv2.bitwise_or(raw_a, raw_b)
-    if cv2.countNonZero(cv2.bitwise_and(usable, cv2.bitwise_not(sharp))) or \
-            cv2.countNonZero(cv2.bitwise_and(pool, cv2.bitwise_not(voted))):
-        wide_usable_count, wide_contrast = _patch_sums(usable, (contrast,), params.wide_patch_px)
-        soft = wide_contrast >= params.min_wide_contrast * wide_usable_count
-        contrasted = cv2.bitwise_or(sharp, _u8(soft))
-        undecided = soft & (pool > 0) & (voted == 0)
-        if undecided.any():
-            wide_count, wide_a, wide_b = _patch_sums(pool, distances, params.wide_patch_px)
-            wide_margin = (params.vote_margin * params.patch_px / params.wide_patch_px) * wide_count
-            wide_difference = wide_b - wide_a
-            wide_votes_a = undecided & (wide_a <= tolerance_a * wide_count) & (wide_difference >= wide_margin)
-            wide_votes_b = undecided & (wide_b <= tolerance_b * wide_count) & (wide_difference <= -wide_margin)
-            if rivals is not None:
-                wide_votes_a &= _stands_against_shifts(pool, wide_a, rivals[0], params.wide_patch_px, wide_margin)
-                wide_votes_b &= _stands_against_shifts(pool, wide_b, rivals[1], params.wide_patch_px, wide_margin)
-            if planes is not None and params.mean_colour_share > 0.0:
-                flat = undecided & (sharp == 0) & ~(wide_votes_a | wide_votes_b)
-                mean_a, mean_b = _mean_colour_votes(pool, planes, wide_count, params)
-                wide_votes_a |= flat & mean_a
-                wide_votes_b |= flat & mean_b
-            raw_a = cv2.bitwise_or(raw_a, _u8(wide_votes_a))
-            raw_b = cv2.bitwise_or(raw_b, _u8(wide_votes_b))
-    candidate = cv2.bitwise_and(pool, contrasted)
+    if cv2.countNonZero(cv2.subtract(usable, sharp)) or \
+            cv2.countNonZero(cv2.subtract(pool, cv2.bitwise_or(raw_a, raw_b))):
+        contrasted, raw_a, raw_b = _wide_votes(pool, usable, sharp, (raw_a, raw_b), distances, contrast,
+                                               tolerances, params, rivals, planes)
     votes_a = _open(raw_a, params.coherence_px)
     votes_b = _open(raw_b, params.coherence_px)
+    # The masks are disjoint by construction: usable lies in the overlap, the pool in the usable
+    # pixels, the votes in the pool and the opened votes in the raw ones, so that a saturating
+    # subtraction of 0/255 masks is "and not".
     masks = {
-        PixelLabel.BOUNDARY: cv2.bitwise_and(overlap, cv2.bitwise_not(usable)),
-        PixelLabel.ALIKE: cv2.bitwise_and(usable, cv2.bitwise_not(contrasted)),
-        PixelLabel.NEITHER: cv2.bitwise_and(cv2.bitwise_and(usable, contrasted), cv2.bitwise_not(pool)),
-        PixelLabel.AMBIGUOUS: cv2.bitwise_and(candidate, cv2.bitwise_not(cv2.bitwise_or(raw_a, raw_b))),
-        PixelLabel.INCOHERENT: cv2.bitwise_or(cv2.bitwise_xor(raw_a, votes_a), cv2.bitwise_xor(raw_b, votes_b)),
+        PixelLabel.BOUNDARY: cv2.subtract(overlap, usable),
+        PixelLabel.ALIKE: cv2.subtract(usable, contrasted),
+        PixelLabel.NEITHER: cv2.subtract(cv2.bitwise_and(usable, contrasted), pool),
+        PixelLabel.AMBIGUOUS: cv2.subtract(cv2.bitwise_and(pool, contrasted), cv2.bitwise_or(raw_a, raw_b)),
+        PixelLabel.INCOHERENT: cv2.bitwise_or(cv2.subtract(raw_a, votes_a), cv2.subtract(raw_b, votes_b)),
         PixelLabel.VOTE_A: votes_a,
         PixelLabel.VOTE_B: votes_b,
     }
     return masks, cv2.countNonZero(raw_a), cv2.countNonZero(raw_b)
+
+
+def _matched(distance: np.ndarray, tolerance: float, patch_px: int) -> np.ndarray:
+    """Where a template is matched (0/255): its patch's median distance within tolerance
+    (noise-proof), and the pixel's own within twice it (a pixel of a third body beside the
+    sheet does not pass for its neighbours)."""
+    return _and_into(_mostly(_at_most(distance, tolerance), patch_px), _at_most(distance, 2 * tolerance))
+
+
+def _and_into(mask: np.ndarray, *others: np.ndarray) -> np.ndarray:
+    """``mask`` and each of ``others`` (0/255), written into ``mask``: a fresh frame-sized
+    array costs its pages' first touch, as much as the arithmetic."""
+    for other in others:
+        cv2.bitwise_and(mask, other, dst=mask)
+    return mask
+
+
+def _pool(matched_a: np.ndarray, matched_b: np.ndarray, usable: np.ndarray,
+          distances: tuple[np.ndarray, np.ndarray], params: HierarchyParams,
+          occluder: np.ndarray | None, surroundings: np.ndarray | None) -> np.ndarray:
+    """The usable pixels that may vote (0/255): matched by a template, not the robot's own links,
+    and not explained by the colours around the pair about as well as by the nearer template."""
+    pool = _and_into(cv2.bitwise_or(matched_a, matched_b), usable)
+    if occluder is not None:
+        cv2.subtract(pool, _u8(occluder), dst=pool)
+    if surroundings is not None:
+        # Saturated at 255, the sum compares the same: no distance exceeds 255.
+        nearer = cv2.min(*distances)
+        cv2.add(nearer, int(params.vote_margin), dst=nearer)
+        cv2.subtract(pool, _mostly(cv2.compare(surroundings, nearer, cv2.CMP_LE), params.patch_px), dst=pool)
+    return pool
+
+
+def _near_votes(pool: np.ndarray, usable: np.ndarray, distances: tuple[np.ndarray, np.ndarray],
+                contrast: np.ndarray, matched: tuple[np.ndarray, np.ndarray], params: HierarchyParams,
+                rivals: tuple[list[np.ndarray], list[np.ndarray]] | None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Where the templates' contrast over the near patch is sharp, and the votes for A and for B
+    over it (0/255 each, before the opening).
+
+    Patch sums against the thresholds times the count of summed pixels in each patch: the
+    comparisons of patch means, without a division, in 16-bit integers (the thresholds are whole
+    grey levels). The templates' contrast is theirs alone, summed over the usable pixels; the
+    image's distances over the pool's. Sharp: the templates' mean contrast over the usable
+    pixels reaches min_template_contrast, i.e. the sum of (contrast - min_template_contrast) over
+    them is not negative."""
+    patch_px = params.patch_px
+    distance_a, distance_b = distances
+    sharp = cv2.compare(_signed_pool_sum(usable, contrast, int(params.min_template_contrast), patch_px), 0,
+                        cv2.CMP_GE)  # type: ignore[call-overload]
+    near_margin = _patch_count(pool, patch_px, cv2.CV_16S)
+    cv2.multiply(near_margin, int(params.vote_margin), dst=near_margin)
+    near_difference = _signed_pool_sum(pool, distance_b, distance_a, patch_px)
+    decided = cv2.bitwise_and(pool, sharp)
+    # A votes where the sum of d_B - d_A reaches the margin's, B where it is at most minus it.
+    raw_a = _and_into(cv2.compare(near_difference, near_margin, cv2.CMP_GE), decided, matched[0])
+    cv2.add(near_difference, near_margin, dst=near_difference)
+    raw_b = _and_into(cv2.compare(near_difference, 0, cv2.CMP_LE), decided, matched[1])  # type: ignore[call-overload]
+    if rivals is not None:
+        margin_sums = near_margin.astype(np.float32)
+        raw_a = cv2.bitwise_and(raw_a, _u8(_stands_against_shifts(
+            pool, _pool_sum(pool, distance_a, patch_px), rivals[0], patch_px, margin_sums)))
+        raw_b = cv2.bitwise_and(raw_b, _u8(_stands_against_shifts(
+            pool, _pool_sum(pool, distance_b, patch_px), rivals[1], patch_px, margin_sums)))
+    return sharp, raw_a, raw_b
+
+
+def _wide_votes(pool: np.ndarray, usable: np.ndarray, sharp: np.ndarray, raw: tuple[np.ndarray, np.ndarray],
+                distances: tuple[np.ndarray, np.ndarray], contrast: np.ndarray, tolerances: tuple[float, float],
+                params: HierarchyParams, rivals: tuple[list[np.ndarray], list[np.ndarray]] | None,
+                planes: tuple[colour.Planes, colour.Planes, colour.Planes] | None,
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Where the templates contrast over the near or the wide patch, and the votes for A and for
+    B with those of the wide patches added where the near ones left the pool undecided (0/255
+    each): the wide patch's mean distances, and where the templates are flat over the near patch
+    and those do not decide either, the wide patch's mean colour (_mean_colour_votes)."""
+    raw_a, raw_b = raw
+    tolerance_a, tolerance_b = tolerances
+    wide_usable_count, wide_contrast = _patch_sums(usable, (contrast,), params.wide_patch_px)
+    soft = wide_contrast >= params.min_wide_contrast * wide_usable_count
+    contrasted = cv2.bitwise_or(sharp, _u8(soft))
+    undecided = soft & (pool > 0) & (cv2.bitwise_or(raw_a, raw_b) == 0)
+    if not undecided.any():
+        return contrasted, raw_a, raw_b
+    wide_count, wide_a, wide_b = _patch_sums(pool, distances, params.wide_patch_px)
+    wide_margin = (params.vote_margin * params.patch_px / params.wide_patch_px) * wide_count
+    wide_difference = wide_b - wide_a
+    wide_votes_a = undecided & (wide_a <= tolerance_a * wide_count) & (wide_difference >= wide_margin)
+    wide_votes_b = undecided & (wide_b <= tolerance_b * wide_count) & (wide_difference <= -wide_margin)
+    if rivals is not None:
+        wide_votes_a &= _stands_against_shifts(pool, wide_a, rivals[0], params.wide_patch_px, wide_margin)
+        wide_votes_b &= _stands_against_shifts(pool, wide_b, rivals[1], params.wide_patch_px, wide_margin)
+    if planes is not None and params.mean_colour_share > 0.0:
+        flat = undecided & (sharp == 0) & ~(wide_votes_a | wide_votes_b)
+        mean_a, mean_b = _mean_colour_votes(pool, planes, wide_count, params)
+        wide_votes_a |= flat & mean_a
+        wide_votes_b |= flat & mean_b
+    return contrasted, cv2.bitwise_or(raw_a, _u8(wide_votes_a)), cv2.bitwise_or(raw_b, _u8(wide_votes_b))
 
 
 def _mean_colour_votes(pool: np.ndarray, planes: tuple[colour.Planes, colour.Planes, colour.Planes],
@@ -716,8 +764,11 @@ def _looks_like(votes: np.ndarray, pixels: colour.Planes, lit_own: colour.Planes
                 params: HierarchyParams) -> bool:
     """Whether the frame's mean colour over the votes (0/255) is near the own template's, as
     _sides_that_look_like_themselves says."""
+    count = cv2.countNonZero(votes)
+
     def mean(colour_planes: colour.Planes) -> np.ndarray:
-        return np.array([cv2.mean(plane, mask=votes)[0] for plane in colour_planes])
+        # A sum over the masked planes: several times faster than cv2.mean's masked pass.
+        return np.array([cv2.sumElems(cv2.bitwise_and(plane, votes))[0] for plane in colour_planes]) / max(count, 1)
     own = mean(lit_own)
     return float(colour.l1(mean(pixels) - own)) <= \
         params.side_colour_share * float(colour.l1(own - mean(lit_other))) + params.mean_colour_floor
@@ -792,7 +843,7 @@ def _open(mask_u8: np.ndarray, side_px: int) -> np.ndarray:
 
 def _patch_count(pool: np.ndarray, patch_px: int, depth: int = cv2.CV_32F) -> np.ndarray:
     """How many pixels of each pixel's patch_px² patch are in the ``pool`` (0/255), float32 (or
-    ``depth``: cv2.CV_16U for a patch of at most PATCH_PX_MAX a side)."""
+    ``depth``: cv2.CV_16U or cv2.CV_16S for a patch of at most PATCH_PX_MAX a side)."""
     return cv2.boxFilter(cv2.bitwise_and(pool, 1), depth, (patch_px, patch_px), normalize=False,  # type: ignore[call-overload]
                          borderType=cv2.BORDER_CONSTANT)
 
@@ -818,7 +869,8 @@ def _signed_pool_sum(pool: np.ndarray, minuend: np.ndarray, subtrahend: np.ndarr
     whole number) over the pixels in the ``pool`` (0/255): 16-bit signed (|sum| <= 255 x
     PATCH_PX_MAX² < 2^15), or ``depth`` (cv2.CV_32F for a wider patch)."""
     signed = cv2.subtract(minuend, subtrahend, mask=pool, dtype=cv2.CV_16S)  # type: ignore[arg-type]
-    return cv2.boxFilter(signed, depth, (patch_px, patch_px), normalize=False, borderType=cv2.BORDER_CONSTANT)
+    return cv2.boxFilter(signed, depth, (patch_px, patch_px), dst=signed if depth == cv2.CV_16S else None,
+                         normalize=False, borderType=cv2.BORDER_CONSTANT)
 
 
 def _check_inputs(image: np.ndarray, view_a: ObjectView, view_b: ObjectView) -> None:

@@ -99,7 +99,7 @@ def _channel_medians(ratios: np.ndarray, fallback: np.ndarray | None = None) -> 
     for channel in range(3):
         read = ratios[:, channel][~np.isnan(ratios[:, channel])]
         if read.size:
-            gain[channel] = np.median(read)
+            gain[channel] = colour.median(read)
     missing = np.isnan(gain)
     gain[missing] = fallback[missing] if fallback is not None else gain[~missing].mean()
     return gain
