@@ -386,20 +386,12 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
                     template_fit.borrow_tolerance(fit_b, fit_a, params))
     # A region is misregistered with its template, so it moves with the shift its print was
     # aligned by: two regions each off by 2 px along a diagonal put an edge 2.8 px off, past the margin.
-    mask_a, mask_b = _shifted_mask(view_a.mask, fit_a.shift_yx), _shifted_mask(view_b.mask, fit_b.shift_yx)
-    overlap = mask_a & mask_b
-    bounds = _bounding_box(overlap)
-    if bounds is None:  # the regions only touched, and their shifts part them
-        return _no_overlap_result()
-    left, top, box_width, box_height = bounds
-    overlap_px = int(np.count_nonzero(overlap[top:top + box_height, left:left + box_width]))
     margin = params.boundary_margin_px
-    height, width = overlap.shape
-    y0, y1 = max(top - margin, 0), min(top + box_height + margin, height)
-    x0, x1 = max(left - margin, 0), min(left + box_width + margin, width)
+    boxed = _overlap_in_box((view_a.mask, fit_a.shift_yx), (view_b.mask, fit_b.shift_yx), margin)
+    if boxed is None:  # the regions only touched, and their shifts part them
+        return _no_overlap_result()
+    overlap_crop, (y0, y1, x0, x1), overlap_px = boxed
     crop = np.s_[y0:y1, x0:x1]
-
-    overlap_crop = cv2.compare(overlap[crop].view(np.uint8), 0, cv2.CMP_GT)  # type: ignore[call-overload]
     usable = _erode(overlap_crop, margin)
     lit_a = colour.lit_planes(colour.window(view_a.appearance, (y0, y1, x0, x1), fit_a.shift_yx), fit_a.gain)
     lit_b = colour.lit_planes(colour.window(view_b.appearance, (y0, y1, x0, x1), fit_b.shift_yx), fit_b.gain)
@@ -447,9 +439,9 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
             # as moved by its shift: a region too big at one end is not off by one translation, and
             # the shift that lines up its other edges carries the bad end farther out.
             needed = _side_needs(count[PixelLabel.VOTE_A] + count[PixelLabel.VOTE_B], params)
-            conclusive = min(
-                _votes_deep_inside(masks[PixelLabel.VOTE_A], mask_b & view_b.mask, box, params.mutual_depth_px),
-                _votes_deep_inside(masks[PixelLabel.VOTE_B], mask_a & view_a.mask, box, params.mutual_depth_px)) \
+            depth_px = params.mutual_depth_px
+            conclusive = min(_votes_deep_inside(masks[PixelLabel.VOTE_A], view_b.mask, fit_b.shift_yx, box, depth_px),
+                             _votes_deep_inside(masks[PixelLabel.VOTE_B], view_a.mask, fit_a.shift_yx, box, depth_px)) \
                 >= needed
     if conclusive and params.side_colour_share > 0.0:
         relation, conclusive = _sides_that_look_like_themselves(
@@ -516,12 +508,15 @@ def _classify(overlap: np.ndarray, usable: np.ndarray, distances: tuple[np.ndarr
     # The masks are disjoint by construction: usable lies in the overlap, the pool in the usable
     # pixels, the votes in the pool and the opened votes in the raw ones, so that a saturating
     # subtraction of 0/255 masks is "and not".
+    neither = cv2.bitwise_and(usable, contrasted)
+    ambiguous = cv2.bitwise_and(pool, contrasted)
+    incoherent = cv2.subtract(raw_a, votes_a)
     masks = {
         PixelLabel.BOUNDARY: cv2.subtract(overlap, usable),
         PixelLabel.ALIKE: cv2.subtract(usable, contrasted),
-        PixelLabel.NEITHER: cv2.subtract(cv2.bitwise_and(usable, contrasted), pool),
-        PixelLabel.AMBIGUOUS: cv2.subtract(cv2.bitwise_and(pool, contrasted), cv2.bitwise_or(raw_a, raw_b)),
-        PixelLabel.INCOHERENT: cv2.bitwise_or(cv2.subtract(raw_a, votes_a), cv2.subtract(raw_b, votes_b)),
+        PixelLabel.NEITHER: cv2.subtract(neither, pool, dst=neither),
+        PixelLabel.AMBIGUOUS: cv2.subtract(cv2.subtract(ambiguous, raw_a, dst=ambiguous), raw_b, dst=ambiguous),
+        PixelLabel.INCOHERENT: cv2.bitwise_or(incoherent, cv2.subtract(raw_b, votes_b), dst=incoherent),
         PixelLabel.VOTE_A: votes_a,
         PixelLabel.VOTE_B: votes_b,
     }
@@ -780,18 +775,49 @@ def _side_needs(total_votes_px: int, params: HierarchyParams) -> float:
     return max(params.min_side_votes_px, params.min_side_fraction * total_votes_px)
 
 
-def _votes_deep_inside(votes: np.ndarray, other_mask: np.ndarray, box: tuple[int, int, int, int],
-                       depth_px: int) -> int:
+def _votes_deep_inside(votes: np.ndarray, other_mask: np.ndarray, other_shift_yx: tuple[int, int],
+                       box: tuple[int, int, int, int], depth_px: int) -> int:
     """How many of the votes (0/255, over the box (y0, y1, x0, x1) of the frame) lie farther than
-    depth_px inside the other region's mask (HxW bool): its erosion by a (2d+1) square, taken
-    over the box grown by d so that only the region's own edges count (the frame's edge is one)."""
+    depth_px inside the other region (HxW bool) both as given and as moved by its shift: their
+    intersection's erosion by a (2d+1) square, taken over the box grown by d so that only the
+    region's own edges count (the frame's edge is one)."""
     y0, y1, x0, x1 = box
     height, width = other_mask.shape
     top, bottom = max(y0 - depth_px, 0), min(y1 + depth_px, height)
     left, right = max(x0 - depth_px, 0), min(x1 + depth_px, width)
-    grown = cv2.compare(other_mask[top:bottom, left:right].view(np.uint8), 0, cv2.CMP_GT)  # type: ignore[call-overload]
+    region = _shifted_mask(other_mask, other_shift_yx, (top, bottom, left, right)) & other_mask[top:bottom, left:right]
+    grown = cv2.compare(region.view(np.uint8), 0, cv2.CMP_GT)  # type: ignore[call-overload]
     deep = _erode(grown, depth_px)[y0 - top:y1 - top, x0 - left:x1 - left]
     return cv2.countNonZero(cv2.bitwise_and(votes, deep))
+
+
+def _overlap_in_box(region_a: tuple[np.ndarray, tuple[int, int]], region_b: tuple[np.ndarray, tuple[int, int]],
+                    margin_px: int) -> tuple[np.ndarray, tuple[int, int, int, int], int] | None:
+    """R_A ∩ R_B, each region (HxW bool) moved by its shift (_shifted_mask, each way at most
+    margin_px), over the overlap's bounding box grown by the margin: the overlap there (0/255
+    uint8), the box (y0, y1, x0, x1) and the overlap's size [px]; None if it is empty.
+
+    Taken over the regions' boxes grown by twice the margin, which hold the overlap's box grown
+    by the margin (a shift moves a region's box by at most the margin), not over the frame."""
+    height, width = region_a[0].shape
+    search = [0, height, 0, width]
+    for mask, _ in (region_a, region_b):
+        left, top, box_width, box_height = cv2.boundingRect(mask.view(np.uint8))
+        search = [max(search[0], top - 2 * margin_px), min(search[1], top + box_height + 2 * margin_px),
+                  max(search[2], left - 2 * margin_px), min(search[3], left + box_width + 2 * margin_px)]
+    sy0, sy1, sx0, sx1 = search
+    if sy0 >= sy1 or sx0 >= sx1:
+        return None
+    overlap = _shifted_mask(*region_a, (sy0, sy1, sx0, sx1)) & _shifted_mask(*region_b, (sy0, sy1, sx0, sx1))
+    bounds = _bounding_box(overlap)
+    if bounds is None:
+        return None
+    left, top, box_width, box_height = bounds
+    y0, y1 = max(sy0 + top - margin_px, 0), min(sy0 + top + box_height + margin_px, height)
+    x0, x1 = max(sx0 + left - margin_px, 0), min(sx0 + left + box_width + margin_px, width)
+    overlap_box = cv2.compare(overlap[y0 - sy0:y1 - sy0, x0 - sx0:x1 - sx0].view(np.uint8), 0,
+                              cv2.CMP_GT)  # type: ignore[call-overload]
+    return overlap_box, (y0, y1, x0, x1), cv2.countNonZero(overlap_box)
 
 
 def _bounding_box(mask: np.ndarray) -> tuple[int, int, int, int] | None:
@@ -800,13 +826,11 @@ def _bounding_box(mask: np.ndarray) -> tuple[int, int, int, int] | None:
     return None if width == 0 else (left, top, width, height)
 
 
-def _shifted_mask(mask: np.ndarray, shift_yx: tuple[int, int]) -> np.ndarray:
-    """The region as its template, compared at ``shift_yx``, lies on the frame: mask[y + dy, x + dx]
-    at (y, x), its edge rows and columns repeated beyond the frame (bool, HxW)."""
-    if shift_yx == (0, 0):
-        return mask
-    height, width = mask.shape
-    return colour.window(mask.view(np.uint8), (0, height, 0, width), shift_yx).view(bool)
+def _shifted_mask(mask: np.ndarray, shift_yx: tuple[int, int], box: tuple[int, int, int, int]) -> np.ndarray:
+    """The region as its template, compared at ``shift_yx``, lies on the frame, over the box
+    (y0, y1, x0, x1): mask[y + dy, x + dx] at (y, x), its edge rows and columns repeated beyond
+    the frame (bool)."""
+    return colour.window(mask.view(np.uint8), box, shift_yx).view(bool)
 
 
 def _rgb(gain: np.ndarray) -> tuple[float, float, float]:
