@@ -4,10 +4,12 @@
 
 Speed: one estimate on a 640x480 render with a large overlap, against
 ``np.abs(image.astype(np.int16) - appearance).sum(-1)`` over the same frame, timed alternately in
-the same run; the ratio is what counts. Accuracy: rendered two-sheet scenes with every
-perturbation together (noise sigma 8, templates under another light, templates up to 2 px off,
-textures, an arm over the overlap), at two camera heights, against the truth from the
-segmentation buffer, beside the paper's literal per-pixel Eq. 7. Then per look class (plain,
+the same run; the ratio is what counts — as the allocator is by default, each with its fresh
+memory pages a call, then (glibc) with the allocator keeping its pages: the arithmetic alone.
+
+Accuracy: rendered two-sheet scenes with every perturbation together (noise sigma 8, templates
+under another light, templates up to 2 px off, textures, an arm over the overlap), at two camera
+heights, against the truth from the segmentation buffer, beside the paper's literal per-pixel Eq. 7. Then per look class (plain,
 two-tone, printed, photographic sheets; distinct, similar or the same colours) at 0.6 m and
 0.9 m: right, confidently wrong, inconclusive, over the cases whose truth is there to be seen
 (CLEAR_SIDE_PX), and apart over the slivers. The last line is JSON.
@@ -16,8 +18,10 @@ two-tone, printed, photographic sheets; distinct, similar or the same colours) a
 from __future__ import annotations
 
 import argparse
+import ctypes
 import dataclasses
 import json
+import resource
 import time
 
 import numpy as np
@@ -73,20 +77,46 @@ def synthetic_full_frame_overlap(seed: int) -> tuple[np.ndarray, ObjectView, Obj
 
 def time_against_numpy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView,
                        repeats: int) -> dict:
-    estimate_s, numpy_s = [], []
+    """Median times of one estimate and one numpy pass, alternated, and their ratio; with each
+    one's fresh memory pages a call (minor page faults): the allocator hands back the heap's top
+    after a call whose arrays outgrew what it keeps, and a page touched afresh costs about as
+    much as the arithmetic on it — which of the two pays depends on the other's allocations."""
+    estimate_s, numpy_s, estimate_faults, numpy_faults = [], [], [], []
     for _ in range(repeats):
-        start = time.perf_counter()
+        faults, start = _minor_faults(), time.perf_counter()
         estimate_hierarchy(image, view_a, view_b)
         estimate_s.append(time.perf_counter() - start)
-        start = time.perf_counter()
+        estimate_faults.append(_minor_faults() - faults)
+        faults, start = _minor_faults(), time.perf_counter()
         np.abs(image.astype(np.int16) - view_a.appearance).sum(-1)
         numpy_s.append(time.perf_counter() - start)
+        numpy_faults.append(_minor_faults() - faults)
     overlap_px = int(np.count_nonzero(view_a.mask & view_b.mask))
     estimate_ms, numpy_ms = 1e3 * np.median(estimate_s), 1e3 * np.median(numpy_s)
     return {"frame": "640x480", "overlap_px": overlap_px,
             "overlap_share": round(overlap_px / image.shape[0] / image.shape[1], 3),
             "estimate_ms": round(float(estimate_ms), 3), "numpy_pass_ms": round(float(numpy_ms), 3),
-            "ratio": round(float(estimate_ms / numpy_ms), 3)}
+            "ratio": round(float(estimate_ms / numpy_ms), 3),
+            "estimate_page_faults": round(float(np.mean(estimate_faults)), 1),
+            "numpy_pass_page_faults": round(float(np.mean(numpy_faults)), 1)}
+
+
+def _minor_faults() -> int:
+    return resource.getrusage(resource.RUSAGE_SELF).ru_minflt
+
+
+def _keep_freed_pages() -> bool:
+    """Have glibc's allocator keep what is freed (no trimming of the heap, arrays up to 32 MB
+    from it, not fresh mappings), so that the two are timed on their arithmetic alone: by
+    default the pages of a frame-sized array, whoever touches them first after a trim, cost
+    about as much, and the ratio swings with the order of allocation. False where there is no
+    glibc (the rest of this process keeps the setting)."""
+    try:
+        mallopt = ctypes.CDLL(None).mallopt
+    except (OSError, AttributeError):
+        return False
+    trim_threshold, mmap_threshold = -1, -3  # glibc's M_TRIM_THRESHOLD and M_MMAP_THRESHOLD
+    return bool(mallopt(trim_threshold, 1 << 30)) and bool(mallopt(mmap_threshold, 32 << 20))
 
 
 def accuracy(camera: CameraSpec, perturbations, cases_per_relation: int, seed: int) -> dict:
@@ -158,12 +188,13 @@ def main() -> None:
                         help="cases per relation in each look class (sims.sheet_pairs.LOOK_CLASSES)")
     args = parser.parse_args()
 
-    speed = {
-        "rendered": time_against_numpy(*rendered_large_overlap(args.seed), args.repeats),
-        "synthetic_full_frame": time_against_numpy(*synthetic_full_frame_overlap(args.seed),
-                                                   args.repeats),
-    }
+    speed_cases = {"rendered": rendered_large_overlap(args.seed),
+                   "synthetic_full_frame": synthetic_full_frame_overlap(args.seed)}
+    speed = {name: time_against_numpy(*case, args.repeats) for name, case in speed_cases.items()}
     print(f"speed: {speed}")
+    if _keep_freed_pages():
+        speed["pages_kept"] = {name: time_against_numpy(*case, args.repeats) for name, case in speed_cases.items()}
+        print(f"speed, the allocator keeping its pages: {speed['pages_kept']}")
     sets = {
         "all_perturbations_camera_0.6m": (SHEET_CAMERA, ALL_PERTURBATIONS),
         "all_perturbations_camera_0.9m": (dataclasses.replace(SHEET_CAMERA, eye_world=(0.0, -0.04, 0.9)),

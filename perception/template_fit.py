@@ -95,11 +95,13 @@ def _channel_medians(ratios: np.ndarray, fallback: np.ndarray | None = None) -> 
     """Per-channel median of the ratios (Nx3, each row with a channel that is not NaN); a
     channel with none takes the fallback's or, without one, the mean of the others (a light of
     no colour where nothing says)."""
-    gain = np.full(3, np.nan, np.float32)
-    for channel in range(3):
-        read = ratios[:, channel][~np.isnan(ratios[:, channel])]
-        if read.size:
-            gain[channel] = colour.median(read)
+    # One sort of all three channels, NaN last: each channel's median lies between its
+    # (n - 1) // 2-th and n // 2-th values, the same one when n is odd (x + x halved is x).
+    ordered = np.sort(ratios, axis=0)
+    counts = np.count_nonzero(~np.isnan(ratios), axis=0)
+    channels = np.arange(3)
+    middle = (ordered[(counts - 1) // 2, channels] + ordered[counts // 2, channels]) * ordered.dtype.type(0.5)
+    gain = np.where(counts > 0, middle, np.nan).astype(np.float32)
     missing = np.isnan(gain)
     gain[missing] = fallback[missing] if fallback is not None else gain[~missing].mean()
     return gain
@@ -128,7 +130,8 @@ def light_gains(image: np.ndarray, views: tuple[tuple[ObjectView, tuple[np.ndarr
     ratios = _ratios(seen, expected)
     picks = colour.evenly_spaced(len(seen), params.gain_candidates)
     picked = ratios[picks]
-    picked = np.where(np.isnan(picked), np.nanmean(picked, axis=1, keepdims=True), picked)
+    if np.isnan(picked).any():  # a dark channel: the pixel's other channels' mean ratio stands for it
+        picked = np.where(np.isnan(picked), np.nanmean(picked, axis=1, keepdims=True), picked)
     candidates = np.clip(np.vstack([np.ones(3), picked]), *params.gain_limits)
     residual = _residuals_under(candidates, seen, expected)
     inliers = np.count_nonzero(residual <= params.gain_inlier_tolerance, axis=1)
