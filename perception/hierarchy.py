@@ -760,10 +760,12 @@ def _looks_like(votes: np.ndarray, pixels: colour.Planes, lit_own: colour.Planes
     """Whether the frame's mean colour over the votes (0/255) is near the own template's, as
     _sides_that_look_like_themselves says."""
     count = cv2.countNonZero(votes)
+    masked = np.empty_like(votes)
 
     def mean(colour_planes: colour.Planes) -> np.ndarray:
         # A sum over the masked planes: several times faster than cv2.mean's masked pass.
-        return np.array([cv2.sumElems(cv2.bitwise_and(plane, votes))[0] for plane in colour_planes]) / max(count, 1)
+        return np.array([cv2.sumElems(cv2.bitwise_and(plane, votes, dst=masked))[0]
+                         for plane in colour_planes]) / max(count, 1)
     own = mean(lit_own)
     return float(colour.l1(mean(pixels) - own)) <= \
         params.side_colour_share * float(colour.l1(own - mean(lit_other))) + params.mean_colour_floor
