@@ -99,9 +99,11 @@ def _channel_medians(ratios: np.ndarray, fallback: np.ndarray | None = None) -> 
     # (n - 1) // 2-th and n // 2-th values, the same one when n is odd (x + x halved is x).
     ordered = np.sort(ratios, axis=0)
     counts = np.count_nonzero(~np.isnan(ratios), axis=0)
-    channels = np.arange(3)
-    middle = (ordered[(counts - 1) // 2, channels] + ordered[counts // 2, channels]) * ordered.dtype.type(0.5)
-    gain = np.where(counts > 0, middle, np.nan).astype(np.float32)
+    gain = np.full(3, np.nan, np.float32)
+    if counts.any():
+        channels = np.arange(3)
+        middle = (ordered[(counts - 1) // 2, channels] + ordered[counts // 2, channels]) * ordered.dtype.type(0.5)
+        gain[counts > 0] = middle[counts > 0]
     missing = np.isnan(gain)
     gain[missing] = fallback[missing] if fallback is not None else gain[~missing].mean()
     return gain

@@ -178,3 +178,20 @@ def test_shifts_come_nearest_zero_first_in_row_major_order_among_equals_and_cann
     assert len(template_fit.shifts_nearest_first(2)) == 25
     with pytest.raises(ValueError):
         shifts[0, 0] = 5  # shared by every estimate: read-only
+
+
+@pytest.mark.parametrize("rows", [1, 2, 7, 40])
+def test_channel_medians_are_each_channels_median_of_the_ratios_it_could_read(rows):
+    rng = np.random.default_rng(rows)
+    ratios = rng.uniform(0.5, 1.5, (rows, 3)).astype(np.float32)
+    ratios[rng.random((rows, 3)) < 0.3] = np.nan
+    ratios[:, 2] = np.nan  # a channel too dark to read anywhere
+    ratios[0, :2] = (0.9, 1.1)  # every other channel read at least once
+    fallback = np.array([2.0, 2.0, 1.25], np.float32)
+
+    gains = template_fit._channel_medians(ratios, fallback)
+
+    assert gains.dtype == np.float32
+    assert np.array_equal(gains[:2], np.nanmedian(ratios[:, :2], axis=0).astype(np.float32))
+    assert gains[2] == fallback[2]
+    assert template_fit._channel_medians(ratios)[2] == pytest.approx(gains[:2].mean())
