@@ -9,8 +9,8 @@ memory pages a call, then (glibc) with the allocator keeping its pages: the arit
 
 Accuracy: rendered two-sheet scenes with every perturbation together (noise sigma 8, templates
 under another light, templates up to 2 px off, textures, an arm over the overlap), at two camera
-heights, against the truth from the segmentation buffer, beside the paper's literal per-pixel Eq.
-7. Then per look class (plain, two-tone, printed, photographic sheets; distinct, similar or the
+heights, against the truth from the segmentation buffer, beside the paper's literal per-pixel
+Eq. 7. Then per look class (plain, two-tone, printed, photographic sheets; distinct, similar or the
 same colours) at 0.6 m and 0.9 m: right, confidently wrong, inconclusive, over the cases whose
 truth is there to be seen (CLEAR_SIDE_PX), and apart over the slivers. The last line is JSON.
 """
