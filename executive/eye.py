@@ -171,8 +171,10 @@ class Eye:
         view, or a tracked region lost — a planar one whose best pose explains almost nothing of
         what of it is in sight, or a cut one that no cut found and whose expected colours barely
         show where its last region stands in (the egg pushed out of the pan), unless the partner
-        covers most of it (the egg under the blade shows none of itself). Only the partner:
-        where the egg was, the pan under it shows."""
+        covers most of it (the egg under the blade shows none of itself) and the cut standing in
+        showed its colours when it was kept. Only the partner: where the egg was, the pan under it
+        shows. And only a sound cut: one that leaked into something of the egg's colours (a
+        dish's highlight) and then lost the egg lies over the partner, not under it."""
         if not view.mask.any():
             return f"{region} is not in view"
         if self.tracking is None:
@@ -185,8 +187,14 @@ class Eye:
             return None
         hidden = self._hidden_by.get((region, partner))
         covered = 0.0 if hidden is None else _share_covered(view, hidden)
-        return None if covered >= HIDDEN_SHARE else \
-            self._lost(region, view, f"no cut found it; only {stand_in_share:.2f} of it shows its colours")
+        kept_share = self.tracking.stand_in_kept_share(region)
+        sound = kept_share is None or kept_share >= LOST_MATCH_SHARE
+        if covered >= HIDDEN_SHARE and sound:
+            return None
+        why = f"no cut found it; only {stand_in_share:.2f} of it shows its colours"
+        if covered >= HIDDEN_SHARE:
+            why += f", and the cut standing in showed {kept_share:.2f} of them"
+        return self._lost(region, view, why)
 
     def _lost(self, region: str, view: ObjectView, why: str) -> str:
         """The reason a lost region cannot be judged, saying so when the robot's links cover

@@ -72,7 +72,8 @@ class DeformableRegion:
     into the white hand) or lost most of the object: the moved last region stands in for it.
     ``match_share``: the share of the region that showed its expected colours where this frame
     placed it (1 at t = 0); ``cut_kept``: whether this frame's cut became the region (False: the
-    last one stands in) — together, how sure the region is of itself."""
+    last one stands in); ``kept_share``: the match_share of the frame whose cut was last kept —
+    together, how sure the region is of itself."""
 
     max_area_ratio = 1.5
     search_radius_px = 24  # an egg sliding off a tipped blade moves ~15 px in 0.2 s
@@ -88,6 +89,7 @@ class DeformableRegion:
         self._centroid0 = np.argwhere(template.mask).mean(0)
         self.match_share = 1.0
         self.cut_kept = True
+        self.kept_share = 1.0
 
     def step(self, image: np.ndarray, candidate_shifts_px: list[np.ndarray],
              robot_mask: np.ndarray | None = None) -> ObjectView:
@@ -117,7 +119,9 @@ class DeformableRegion:
         region = segment_deformable(image, prior, colours=self.colours, excluded=robot_mask)
         ratio = np.count_nonzero(region) / np.count_nonzero(self.template.mask)
         self.cut_kept = bool(1.0 / self.max_area_ratio <= ratio <= self.max_area_ratio)
-        if not self.cut_kept:
+        if self.cut_kept:
+            self.kept_share = self.match_share
+        else:
             region = prior
         moved = (np.argwhere(region).mean(0) - self._centroid0)[::-1]
         self.view = ObjectView(mask=region, appearance=_translated(self.template.appearance, moved))
@@ -178,6 +182,14 @@ class RegionTracking:
         if not isinstance(follower, DeformableRegion) or follower.cut_kept:
             return None
         return follower.match_share
+
+    def stand_in_kept_share(self, name: str) -> float | None:
+        """For such a region (stand_in_share not None), the share that showed its colours in
+        the frame whose cut stands in, when it was kept (DeformableRegion.kept_share); else None."""
+        follower = self.followers[name]
+        if not isinstance(follower, DeformableRegion) or follower.cut_kept:
+            return None
+        return follower.kept_share
 
     def view(self, name: str) -> ObjectView:
         follower = self.followers[name]

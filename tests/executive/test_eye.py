@@ -39,6 +39,9 @@ class StillRegions:
     def stand_in_share(self, name: str) -> float | None:
         return None
 
+    def stand_in_kept_share(self, name: str) -> float | None:
+        return None
+
 
 def eye_on(frame: np.ndarray, tracking: StillRegions, pairs: tuple[tuple[str, str], ...] = (),
            frames_dir: Path | None = None) -> Eye:
@@ -49,18 +52,22 @@ def eye_on(frame: np.ndarray, tracking: StillRegions, pairs: tuple[tuple[str, st
 
 class ScriptedTracking(StillRegions):
     """The blade and the egg, both cut anew each frame; the egg's cut reports ``egg_share`` of
-    itself matched."""
+    itself matched, and ``kept_share`` in the frame whose cut stands in."""
 
-    def __init__(self, blade: ObjectView, egg_share: float) -> None:
+    def __init__(self, blade: ObjectView, egg_share: float, kept_share: float) -> None:
         super().__init__({"blade": blade, "egg": EGG})
         self.egg_share = egg_share
+        self.kept_share = kept_share
 
     def stand_in_share(self, name: str) -> float | None:
         return self.egg_share if name == "egg" else None  # the egg's cut failed: its last region stands in
 
+    def stand_in_kept_share(self, name: str) -> float | None:
+        return self.kept_share if name == "egg" else None
 
-def check(frame: np.ndarray, blade: ObjectView, egg_share: float):
-    eye = eye_on(frame, ScriptedTracking(blade, egg_share), pairs=(("blade", "egg"),))
+
+def check(frame: np.ndarray, blade: ObjectView, egg_share: float, kept_share: float = 0.9):
+    eye = eye_on(frame, ScriptedTracking(blade, egg_share, kept_share), pairs=(("blade", "egg"),))
     eye.perceive()  # the frame before: what the blade covered of the egg then
     return eye.check_pair("blade", "egg", DeltaSpec(), "blade vs egg")
 
@@ -82,6 +89,16 @@ def test_a_region_the_checks_other_region_covers_is_judged_however_little_of_it_
     """The blade come down over the egg: none of the egg shows, and the blade is over it."""
     observation = check(compose(PAN, EGG, BLADE_OVER_EGG), BLADE_OVER_EGG, 0.0)
     assert observation.cannot_tell is None and observation.relation is Relation.ONE_WAY_UP
+
+
+def test_a_cut_that_leaked_before_it_failed_is_lost_though_the_other_region_covers_it():
+    """serve_egg seed 904: the egg's cut spread into the dish's highlight, was kept showing
+    under half its colours, then failed; its stand-in lay over the dish, which the check read
+    as the dish over the egg. The same picture as above, from a cut that was never sound."""
+    observation = check(compose(PAN, EGG, BLADE_OVER_EGG), BLADE_OVER_EGG, 0.0, kept_share=LOST_MATCH_SHARE - 0.05)
+    assert observation.relation is None
+    assert observation.cannot_tell == ("egg's region is lost (no cut found it; only 0.00 of it shows its colours, "
+                                       "and the cut standing in showed 0.45 of them)")
 
 
 POT = flat_view(rectangle(30, 90, 40, 110), np.array([190, 50, 40], np.uint8))

@@ -77,6 +77,25 @@ def test_a_region_whose_egg_was_taken_away_says_how_little_of_it_shows_its_colou
     region.step(bare_pan, [])
     assert not region.cut_kept and region.match_share < 0.1
     assert np.array_equal(region.view.mask, template.mask)  # the last region stands in, unsure of itself
+    assert region.kept_share > 0.9  # ... a cut that showed the egg when it was kept
+
+
+def test_a_stand_in_remembers_how_much_of_its_colours_its_cut_showed_when_kept(monkeypatch):
+    """The egg half off where its region was, the cut (scripted) kept all the same; then gone,
+    the cut leaking: the half-matched region stands in, and says it was only half matched."""
+    template = egg_template()
+    leaked = np.zeros_like(template.mask)
+    leaked[30:90, 40:150] = True
+    cuts = iter([template.mask, leaked])
+    monkeypatch.setattr("executive.tracking.segment_deformable", lambda image, prior, colours, excluded: next(cuts))
+    region = DeformableRegion(template)
+    half_off = np.full_like(frame_with_egg(hand=False), PAN_RGB)
+    half_off[:, :60] = frame_with_egg(hand=False)[:, :60]
+    region.step(half_off, [])
+    assert region.cut_kept and 0.3 < region.kept_share < 0.7
+    region.step(np.full_like(half_off, PAN_RGB), [])
+    assert not region.cut_kept and region.match_share < 0.1
+    assert 0.3 < region.kept_share < 0.7
 
 
 # A camera 1 m above the table looking straight down: 200 px focal length, 5 mm a pixel on it.
