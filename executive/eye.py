@@ -180,19 +180,17 @@ class Eye:
         if self.tracking is None:
             return None
         estimate = self._track_estimate(region)
-        stand_in_share = self.tracking.stand_in_share(region)
+        stand_in = self.tracking.stand_in_shares(region)
         if estimate is not None and explains_nothing(estimate):
             return self._lost(region, view, f"it explains {estimate.likelihood:.2f} of the frame")
-        if stand_in_share is None or stand_in_share >= LOST_MATCH_SHARE:
+        if stand_in is None or stand_in[0] >= LOST_MATCH_SHARE:
             return None
-        hidden = self._hidden_by.get((region, partner))
-        covered = 0.0 if hidden is None else _share_covered(view, hidden)
-        kept_share = self.tracking.stand_in_kept_share(region)
-        sound = kept_share is None or kept_share >= LOST_MATCH_SHARE
-        if covered >= HIDDEN_SHARE and sound:
-            return None
+        stand_in_share, kept_share = stand_in
         why = f"no cut found it; only {stand_in_share:.2f} of it shows its colours"
-        if covered >= HIDDEN_SHARE:
+        hidden = self._hidden_by.get((region, partner))
+        if hidden is not None and _share_covered(view, hidden) >= HIDDEN_SHARE:
+            if kept_share >= LOST_MATCH_SHARE:
+                return None
             why += f", and the cut standing in showed {kept_share:.2f} of them"
         return self._lost(region, view, why)
 

@@ -174,22 +174,15 @@ class RegionTracking:
             return None
         return self._registered.get(name, follower.estimate)
 
-    def stand_in_share(self, name: str) -> float | None:
+    def stand_in_shares(self, name: str) -> tuple[float, float] | None:
         """For a region cut anew each frame whose cut this frame was not kept (the last region
-        stands in), the share of it that showed its expected colours where it was placed
-        (DeformableRegion.match_share); None when the cut was kept, and for a planar region."""
+        stands in): the share of it that showed its expected colours where it was placed, and
+        the share the standing cut showed when it was kept (DeformableRegion.match_share,
+        kept_share); None when the cut was kept, and for a planar region."""
         follower = self.followers[name]
         if not isinstance(follower, DeformableRegion) or follower.cut_kept:
             return None
-        return follower.match_share
-
-    def stand_in_kept_share(self, name: str) -> float | None:
-        """For such a region (stand_in_share not None), the share that showed its colours in
-        the frame whose cut stands in, when it was kept (DeformableRegion.kept_share); else None."""
-        follower = self.followers[name]
-        if not isinstance(follower, DeformableRegion) or follower.cut_kept:
-            return None
-        return follower.kept_share
+        return follower.match_share, follower.kept_share
 
     def view(self, name: str) -> ObjectView:
         follower = self.followers[name]

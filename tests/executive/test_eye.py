@@ -36,10 +36,7 @@ class StillRegions:
     def planar_estimate(self, name: str):
         return None
 
-    def stand_in_share(self, name: str) -> float | None:
-        return None
-
-    def stand_in_kept_share(self, name: str) -> float | None:
+    def stand_in_shares(self, name: str) -> tuple[float, float] | None:
         return None
 
 
@@ -59,11 +56,9 @@ class ScriptedTracking(StillRegions):
         self.egg_share = egg_share
         self.kept_share = kept_share
 
-    def stand_in_share(self, name: str) -> float | None:
-        return self.egg_share if name == "egg" else None  # the egg's cut failed: its last region stands in
-
-    def stand_in_kept_share(self, name: str) -> float | None:
-        return self.kept_share if name == "egg" else None
+    def stand_in_shares(self, name: str) -> tuple[float, float] | None:
+        # The egg's cut failed: its last region stands in.
+        return (self.egg_share, self.kept_share) if name == "egg" else None
 
 
 def check(frame: np.ndarray, blade: ObjectView, egg_share: float, kept_share: float = 0.9):
