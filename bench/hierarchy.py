@@ -81,24 +81,23 @@ def time_against_numpy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
     one's fresh memory pages a call (minor page faults): the allocator hands back the heap's top
     after a call whose arrays outgrew what it keeps, and a page touched afresh costs about as
     much as the arithmetic on it — which of the two pays depends on the other's allocations."""
-    estimate_s, numpy_s, estimate_faults, numpy_faults = [], [], [], []
+    calls = {"estimate": lambda: estimate_hierarchy(image, view_a, view_b),
+             "numpy_pass": lambda: np.abs(image.astype(np.int16) - view_a.appearance).sum(-1)}
+    seconds: dict[str, list[float]] = {name: [] for name in calls}
+    faults: dict[str, list[int]] = {name: [] for name in calls}
     for _ in range(repeats):
-        faults, start = _minor_faults(), time.perf_counter()
-        estimate_hierarchy(image, view_a, view_b)
-        estimate_s.append(time.perf_counter() - start)
-        estimate_faults.append(_minor_faults() - faults)
-        faults, start = _minor_faults(), time.perf_counter()
-        np.abs(image.astype(np.int16) - view_a.appearance).sum(-1)
-        numpy_s.append(time.perf_counter() - start)
-        numpy_faults.append(_minor_faults() - faults)
+        for name, call in calls.items():
+            faults_before, start = _minor_faults(), time.perf_counter()
+            call()
+            seconds[name].append(time.perf_counter() - start)
+            faults[name].append(_minor_faults() - faults_before)
     overlap_px = int(np.count_nonzero(view_a.mask & view_b.mask))
-    estimate_ms, numpy_ms = 1e3 * np.median(estimate_s), 1e3 * np.median(numpy_s)
+    estimate_ms, numpy_ms = 1e3 * np.median(seconds["estimate"]), 1e3 * np.median(seconds["numpy_pass"])
     return {"frame": "640x480", "overlap_px": overlap_px,
             "overlap_share": round(overlap_px / image.shape[0] / image.shape[1], 3),
             "estimate_ms": round(float(estimate_ms), 3), "numpy_pass_ms": round(float(numpy_ms), 3),
             "ratio": round(float(estimate_ms / numpy_ms), 3),
-            "estimate_page_faults": round(float(np.mean(estimate_faults)), 1),
-            "numpy_pass_page_faults": round(float(np.mean(numpy_faults)), 1)}
+            **{f"{name}_page_faults": round(float(np.mean(counts)), 1) for name, counts in faults.items()}}
 
 
 def _minor_faults() -> int:
