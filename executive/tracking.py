@@ -21,6 +21,7 @@ from perception.segment import (
     SegmentParams,
     best_label_match_shift,
     expected_labels,
+    only_match_shift,
     reference_colours,
     segment_deformable,
 )
@@ -80,6 +81,12 @@ class DeformableRegion:
     # A search result replaces staying put (or moving with the carrier) only when it matches
     # clearly better: while the blade covers the egg, the white hand nearby can match its white.
     search_margin = 0.15
+    # Showing less than this of its colours where it stands in, the region is looked for over
+    # the whole frame (a cookie knocked 60 px across the pan by the scoop in 0.2 s), and taken up
+    # where at least found_again_share of it shows them, unless a second place comes within
+    # search_margin of that: in sight the egg shows 0.8-0.96 of its colours.
+    search_anywhere_below = 0.5
+    found_again_share = 0.7
 
     def __init__(self, template: ObjectView) -> None:
         self.template = template
@@ -96,10 +103,12 @@ class DeformableRegion:
         """Cut the region from a prior: the last region staying put or moving as something held
         under it moved, whichever lands its expected colours where the image shows them —
         unless a search within ``search_radius_px`` of those finds a clearly better match (the
-        egg slid off the blade). Matching where the colours lie, not only which, keeps the egg's
-        region off the white hand: the hand has no yolk; and ``robot_mask`` (HxW bool, the
-        robot's links drawn at its joints) is never the object: while the blade covers the egg,
-        the white hand beside it is not a better match."""
+        egg slid off the blade), or, where even that shows too little of them, the only place in
+        the whole frame that shows them well (the cookie knocked across the pan). Matching where
+        the colours lie, not only which, keeps the egg's region off the white hand: the hand has
+        no yolk; and ``robot_mask`` (HxW bool, the robot's links drawn at its joints) is never
+        the object: while the blade covers the egg, the white hand beside it is not a better
+        match."""
         expected = expected_labels(self.view.mask, self.view.appearance, self.colours, self._tolerance)
 
         def best(radius_px: int) -> tuple[np.ndarray, float]:
@@ -112,7 +121,14 @@ class DeformableRegion:
         searched, searched_share = best(self.search_radius_px)
         found = searched_share > share + self.search_margin
         self.match_share = searched_share if found else share
-        prior = self._shifted(searched if found else shift)
+        shift = searched if found else shift
+        if self.match_share < self.search_anywhere_below:
+            anywhere = only_match_shift(image, self.view.mask, expected, self.colours, self._tolerance,
+                                        self.found_again_share, self.search_margin, robot_mask)
+            if anywhere is not None:
+                shift, self.match_share = best_label_match_shift(image, self.view.mask, expected, self.colours,
+                                                                 self._tolerance, 0, anywhere[0], robot_mask)
+        prior = self._shifted(shift)
         if not prior.any():  # moved out of the image: no cut, the last region stands in
             self.cut_kept = False
             return self.view

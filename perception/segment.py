@@ -150,6 +150,22 @@ def label_match_shares(image: np.ndarray, mask: np.ndarray, expected_labels: np.
     search window leaves the image or the mask expects no reference colour. Where the colours
     lie matters, not only which: a white hand has no yolk in its middle; and ``excluded`` pixels
     (HxW bool: the robot's own links) show no reference colour at all."""
+    counted = _label_match_counts(image, mask, expected_labels, colours, tolerance, radius_px, centre_shift_px,
+                                  excluded)
+    if counted is None:
+        return None
+    counts, shift_u, shift_v = counted
+    agreeing = np.sum([agreeing for agreeing, _ in counts], axis=0)
+    return ShareSurface(agreeing / float(np.count_nonzero(mask)), shift_u, shift_v)
+
+
+def _label_match_counts(image: np.ndarray, mask: np.ndarray, expected_labels: np.ndarray,
+                        colours: np.ndarray, tolerance: float, radius_px: int, centre_shift_px: np.ndarray,
+                        excluded: np.ndarray | None
+                        ) -> tuple[list[tuple[np.ndarray, int]], np.ndarray, np.ndarray] | None:
+    """For each reference colour the mask expects somewhere, how many of those pixels land on
+    it at each shift, with how many there are; and the shifts (shift_u, shift_v) [px]. None as
+    label_match_shares says."""
     rows, cols = np.nonzero(mask)
     top, bottom, left, right = rows.min(), rows.max() + 1, cols.min(), cols.max() + 1
     height, width = mask.shape
@@ -163,19 +179,18 @@ def label_match_shares(image: np.ndarray, mask: np.ndarray, expected_labels: np.
     if excluded is not None:
         labels[excluded[crop_top:crop_bottom, crop_left:crop_right]] = -1
     window_mask, window_labels = mask[top:bottom, left:right], expected_labels[top:bottom, left:right]
-    agreeing = None
+    counts = []
     for k in range(len(colours)):
         kernel = (window_mask & (window_labels == k)).astype(np.float32)
         if not kernel.any():
             continue
         # TM_CCORR: at each placement, how many of the mask's colour-k pixels land on colour k.
-        counts = cv2.matchTemplate((labels == k).astype(np.float32), kernel, cv2.TM_CCORR)
-        agreeing = counts if agreeing is None else agreeing + counts
-    if agreeing is None:
+        counts.append((cv2.matchTemplate((labels == k).astype(np.float32), kernel, cv2.TM_CCORR),
+                       int(np.count_nonzero(kernel))))
+    if not counts:
         return None
-    shift_v, shift_u = np.mgrid[0:agreeing.shape[0], 0:agreeing.shape[1]]
-    return ShareSurface(agreeing / float(np.count_nonzero(window_mask)),
-                        shift_u + crop_left - left, shift_v + crop_top - top)
+    shift_v, shift_u = np.mgrid[0:counts[0][0].shape[0], 0:counts[0][0].shape[1]]
+    return counts, shift_u + crop_left - left, shift_v + crop_top - top
 
 
 def best_label_match_shift(image: np.ndarray, mask: np.ndarray, expected_labels: np.ndarray,
@@ -196,3 +211,33 @@ def best_label_match_shift(image: np.ndarray, mask: np.ndarray, expected_labels:
     best = np.lexsort((distance.ravel(), -np.round(surface.share.ravel(), 4)))[0]
     return (np.array([surface.shift_u.ravel()[best], surface.shift_v.ravel()[best]], float),
             float(surface.share.ravel()[best]))
+
+
+def only_match_shift(image: np.ndarray, mask: np.ndarray, expected_labels: np.ndarray, colours: np.ndarray,
+                     tolerance: float, min_share: float, margin: float,
+                     excluded: np.ndarray | None = None) -> tuple[np.ndarray, float] | None:
+    """The shift (dx, dy) [px] that moves ``mask`` to the one place in the whole image where
+    it looks like itself, and how well — None when no place does, or when a second place, apart
+    from the first by at least half the mask's size, comes within ``margin`` of it: two
+    look-alikes are not one object found again. How well: the mean over its expected colours of
+    the share of each colour's pixels that show it, at least ``min_share`` — each colour counts
+    alike, so a white hand, egg-white all over, is not an egg without its yolk. Placements are
+    those that keep the mask inside the image."""
+    height, width = mask.shape
+    counted = _label_match_counts(image, mask, expected_labels, colours, tolerance, max(height, width),
+                                  np.zeros(2), excluded)
+    if counted is None:
+        return None
+    counts, shift_u, shift_v = counted
+    looks_alike = np.mean([agreeing / total for agreeing, total in counts], axis=0)
+    best = int(np.argmax(looks_alike))
+    share = float(looks_alike.ravel()[best])
+    if share < min_share:
+        return None
+    rows, cols = np.nonzero(mask)
+    half_height, half_width = (rows.max() - rows.min() + 1) / 2, (cols.max() - cols.min() + 1) / 2
+    best_u, best_v = shift_u.ravel()[best], shift_v.ravel()[best]
+    elsewhere = (np.abs(shift_u - best_u) >= half_width) | (np.abs(shift_v - best_v) >= half_height)
+    if elsewhere.any() and float(looks_alike[elsewhere].max()) > share - margin:
+        return None
+    return np.array([best_u, best_v], float), share

@@ -68,6 +68,22 @@ def test_egg_that_slid_further_than_the_cut_reaches_is_found_again():
     np.testing.assert_allclose(np.argwhere(region).mean(0)[::-1], [76, 54], atol=1.0)
 
 
+def test_egg_knocked_beyond_the_search_is_found_again_where_the_whole_frame_shows_it_alone():
+    """60 px in a frame, as a cookie knocked across the pan by the scoop; a patch of egg-white
+    without a yolk is not the egg, and the last region stands in, unsure of itself."""
+    first = egg_with_yolk((40, 60))
+    template = ObjectView(mask=np.any(first != PAN_RGB, axis=-1), appearance=first)
+    region = DeformableRegion(template)
+    region.step(egg_with_yolk((100, 60)), [])
+    np.testing.assert_allclose(np.argwhere(region.view.mask).mean(0)[::-1], [100, 60], atol=1.0)
+    assert region.cut_kept and region.match_share > 0.9
+    white_patch = np.full_like(first, PAN_RGB)
+    white_patch[85:115, 5:35] = EGG_RGB
+    region.step(white_patch, [])
+    assert not region.cut_kept and region.match_share < 0.5
+    np.testing.assert_allclose(np.argwhere(region.view.mask).mean(0)[::-1], [100, 60], atol=1.0)
+
+
 def test_a_region_whose_egg_was_taken_away_says_how_little_of_it_shows_its_colours():
     template = egg_template()
     region = DeformableRegion(template)

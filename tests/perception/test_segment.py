@@ -3,7 +3,14 @@
 import numpy as np
 import pytest
 
-from perception.segment import best_label_match_shift, colour_labels, reference_colours, segment_deformable, trimap
+from perception.segment import (
+    best_label_match_shift,
+    colour_labels,
+    only_match_shift,
+    reference_colours,
+    segment_deformable,
+    trimap,
+)
 from skills.skill import SkillStatus
 
 
@@ -118,3 +125,21 @@ def test_colour_labels_are_the_nearest_colour_within_tolerance_first_of_ties():
         wanted = np.where(distance.min(-1) <= tolerance, distance.argmin(-1), -1)
         assert (colour_labels(image, colours, tolerance) == wanted).all()
     assert not (colour_labels(image, colours, 1e9) == 2).any()  # a tie goes to the first
+
+
+def test_the_whole_frame_search_finds_the_egg_far_from_where_it_was_but_not_one_of_two_look_alikes():
+    template = synthetic_egg((30, 30), hand=False)
+    mask = np.any(template != (40, 40, 45), axis=-1)
+    colours = reference_colours(template, mask)
+    expected = colour_labels(template, colours, 120.0)
+    far = synthetic_egg((125, 90), hand=True)
+    shift, share = only_match_shift(far, mask, expected, colours, 120.0, min_share=0.7, margin=0.15)
+    np.testing.assert_allclose(shift, [95, 60])
+    assert share > 0.95
+    twins = np.where(synthetic_egg((125, 90), hand=False) != (40, 40, 45), synthetic_egg((125, 90), hand=False),
+                     synthetic_egg((40, 85), hand=False))
+    assert only_match_shift(twins, mask, expected, colours, 120.0, min_share=0.7, margin=0.15) is None
+    # a white hand the egg's size is egg-white all over, and has no yolk
+    only_the_hand = np.full_like(far, (40, 40, 45))
+    only_the_hand[45:75, 45:75] = (235, 235, 225)
+    assert only_match_shift(only_the_hand, mask, expected, colours, 120.0, min_share=0.7, margin=0.15) is None
