@@ -120,8 +120,9 @@ class HierarchyCheck(py_trees.behaviour.Behaviour):
 
     When the camera cannot tell (a region out of view or lost, votes that do not decide), it
     looks again on fresh frames LOOK_AGAIN_S apart, RUNNING in between, at most LOOKS times in
-    all; then it FAILS with ``cannot_tell`` written (S and δ left empty), which the policy loop
-    counts as a miss that teaches Θ nothing.
+    all; then it FAILS with ``cannot_tell`` written and S left empty — δ too when a region is out
+    of view or lost, measured when both are seen — which the policy loop counts as a miss that
+    teaches Θ only what δ does, and only a rule that does not read S (Alg. 1).
     """
 
     LOOKS = 3
@@ -166,7 +167,7 @@ class HierarchyCheck(py_trees.behaviour.Behaviour):
         bb = self.blackboard
         bb.cannot_tell = observation.cannot_tell
         bb.relation = observation.relation
-        bb.delta_m = None if observation.cannot_tell else observation.delta_m
+        bb.delta_m = observation.delta_m
         bb.delta_norm_m, bb.delta_bound_m = observation.delta_norm_m, observation.delta_bound_m
         want = check.expect.value if check.expect else check.goal
         if observation.cannot_tell:
@@ -197,7 +198,8 @@ class HierarchyCheck(py_trees.behaviour.Behaviour):
             "relation": "cannot_tell" if observation.relation is None else observation.relation.value,
             "cannot_tell": observation.cannot_tell, "looking_again": looking_again,
             "expected": None if check.expect is None else check.expect.value, "goal": check.goal,
-            "delta_m": observation.delta_m.tolist(), "delta_bound_m": observation.delta_bound_m,
+            "delta_m": None if observation.delta_m is None else observation.delta_m.tolist(),
+            "delta_bound_m": observation.delta_bound_m,
             "goal_met": met, "evidence": evidence, "frame": observation.frame_path,
             "regions": self.context.eye.mode})
 

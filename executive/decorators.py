@@ -11,10 +11,12 @@ and ε it had learnt, and the record). Each tick the child runs (recovery, skill
 * SUCCESS: the check saw the goal (or, open loop, looked without deciding); the attempt is
   recorded and the loop SUCCEEDS.
 * FAILURE: the attempt is recorded with the S and δ the check wrote (none if the skill itself
-  failed), or why the camera could not tell. Out of attempts or of time: the loop FAILS.
-  Otherwise Θ (and ε) are updated — unless the camera could not tell, which teaches nothing —
-  Alg. 1: Θ ← Θ − η·δ; Alg. 2: Θ ← Θ ± ε − η·δ by the state seen, ε ← max(ε_min, η_ε·ε) — the
-  child is reset, and the loop stays RUNNING for the next attempt.
+  failed), or why the camera could not tell. Θ (and ε) are updated — Alg. 1: Θ ← Θ − η·δ;
+  Alg. 2: Θ ← Θ ± ε − η·δ by the state seen, ε ← max(ε_min, η_ε·ε) — unless the camera could
+  not tell what the rule reads: S for Alg. 2, δ (a region lost or out of view) for either; the
+  votes undecided over two regions seen, Alg. 1 still moves Θ by δ. Out of attempts or of
+  time: the loop FAILS; otherwise the child is reset, and the loop stays RUNNING for the next
+  attempt.
 """
 
 from __future__ import annotations
@@ -91,8 +93,10 @@ class PolicyLoop(py_trees.decorators.Decorator):
             return self._end(record, "carried on (open loop)" if self.context.open_loop else "goal reached",
                              Status.SUCCESS)
         # A miss updates Θ even when the loop gives up: a group that restarts it goes on from there.
-        # One the camera could not tell teaches nothing: Θ and ε stay for the next attempt.
-        theta, epsilon = (bb.theta, bb.epsilon) if bb.cannot_tell else self._update(bb.theta, bb.epsilon)
+        # One the camera could not tell teaches what it measured: nothing if the rule reads S, or
+        # if a region was lost; δ, if both regions were seen and the rule reads only δ.
+        unread = bb.cannot_tell and (self.rule.reads_relation or bb.delta_m is None)
+        theta, epsilon = (bb.theta, bb.epsilon) if unread else self._update(bb.theta, bb.epsilon)
         self._publish(theta, epsilon)
         record.update(theta_next=theta.tolist(), epsilon_next=epsilon)
         if bb.attempt >= self.max_attempts:

@@ -67,15 +67,16 @@ class Observation:
 
     relation: the pair's relation, or None when the camera cannot tell (``cannot_tell`` says
     why: a region out of view or lost, or votes that do not decide) — never a guess.
-    delta_m: the components the step uses [m]; delta_norm_m: their norm (None when the step
-    uses none, or cannot tell); delta_bound_m: how far |δ| may be off [m] — one standard
+    delta_m: the components the step uses [m] — None when a region is out of view or lost,
+    measured when both are seen even if the votes do not decide S; delta_norm_m: their norm
+    (None when the step uses none, or δ is unmeasured); delta_bound_m: how far |δ| may be off [m] — one standard
     deviation of each region's centre on the δ plane (its tracking spread and its pixels'
     size there), combined over the components used; frame_path: the picture, if saved.
     """
 
     relation: Relation | None
     result: HierarchyResult | None
-    delta_m: np.ndarray
+    delta_m: np.ndarray | None
     delta_norm_m: float | None
     frame_path: str | None
     delta_bound_m: float = 0.0
@@ -145,7 +146,7 @@ class Eye:
         view_a, view_b = self.view(region_a), self.view(region_b)
         unseen = self._unseen(region_a, view_a, region_b) or self._unseen(region_b, view_b, region_a)
         if unseen:
-            return Observation(None, None, np.zeros(len(delta.components)), None,
+            return Observation(None, None, None, None,
                                self._save(frame, view_a, view_b, None, f"{label}: cannot tell, {unseen}"),
                                cannot_tell=unseen)
         # The robot's own links vote for neither region: a white hand is not a white envelope.
@@ -153,18 +154,20 @@ class Eye:
         params = replace(self.params, mutual_depth_px=MUTUAL_GOAL_DEPTH_PX) if expect is Relation.MUTUAL \
             else self.params
         result = estimate_hierarchy(frame, view_a, view_b, params, occluder_mask=robot)
-        if not result.conclusive:
-            reason = (f"the votes do not decide ({result.votes_a_px} px for {region_a}, {result.votes_b_px} px "
-                      f"for {region_b} of {result.usable_px} usable)")
-            return Observation(None, result, np.zeros(len(delta.components)), None,
-                               self._save(frame, view_a, view_b, result, f"{label}: cannot tell"),
-                               cannot_tell=reason)
+        # Both regions are seen: δ is measured whether or not the votes decide S.
         delta_m, delta_norm = self._delta(view_a, view_b, delta)
         bound = self._delta_bound_m(region_a, region_b, delta)
         # OpenCV's fonts have no Greek: |d| is |δ|, +- its bound.
-        title = f"{label}  |d| " + ("-" if delta_norm is None else f"{delta_norm * 1e3:.0f} +- {bound * 1e3:.0f} mm")
+        delta_text = "-" if delta_norm is None else f"{delta_norm * 1e3:.0f} +- {bound * 1e3:.0f} mm"
+        if not result.conclusive:
+            reason = (f"the votes do not decide ({result.votes_a_px} px for {region_a}, {result.votes_b_px} px "
+                      f"for {region_b} of {result.usable_px} usable)")
+            return Observation(None, result, delta_m, delta_norm,
+                               self._save(frame, view_a, view_b, result, f"{label}: cannot tell  |d| {delta_text}"),
+                               delta_bound_m=bound, cannot_tell=reason)
         return Observation(result.relation, result, delta_m, delta_norm,
-                           self._save(frame, view_a, view_b, result, title), delta_bound_m=bound)
+                           self._save(frame, view_a, view_b, result, f"{label}  |d| {delta_text}"),
+                           delta_bound_m=bound)
 
     def _unseen(self, region: str, view: ObjectView, partner: str) -> str | None:
         """Why the region cannot be judged in this frame against ``partner``, or None: out of

@@ -87,7 +87,9 @@ class PolicyRule:
 
     params: what the rule reads beyond LOOP_PARAMS (the template gives their defaults and
     bounds); extra_theta: Θ entries before δ's (Alg. 2: one, normal to the contact surface);
-    update(Θ, ε, S, δ, params) → (Θ, ε) after a miss, δ None when unmeasured.
+    update(Θ, ε, S, δ, params) → (Θ, ε) after a miss, δ None when unmeasured; reads_relation:
+    whether the update needs S — where the camera saw both regions but could not tell S, a rule
+    that does not (Alg. 1) still learns from δ, and one that does is not run at all.
     """
 
     name: str
@@ -96,6 +98,7 @@ class PolicyRule:
     extra_theta: int
     update: Callable[[np.ndarray, float, Relation | None, np.ndarray | None, Mapping[str, Any]],
                      tuple[np.ndarray, float]]
+    reads_relation: bool = True
 
     @property
     def all_params(self) -> tuple[str, ...]:
@@ -106,7 +109,8 @@ class PolicyRule:
 LOOP_PARAMS = ("theta0", "eta", "delta0_m", "max_attempts", "timeout_s")
 
 ALG1 = PolicyRule("alg1", "Alg. 1: Θ ← Θ − η·δ after a miss", (), 0,
-                  lambda theta, epsilon, relation, delta, params: (alg1_update(theta, delta, params["eta"]), epsilon))
+                  lambda theta, epsilon, relation, delta, params: (alg1_update(theta, delta, params["eta"]), epsilon),
+                  reads_relation=False)
 ALG2 = PolicyRule("alg2", "Alg. 2: Θ ← Θ ± ε − η·δ by the state seen, ε ← max(ε_min, η_ε·ε)",
                   ("epsilon0", "epsilon_min", "eta_epsilon", "independent_step"), 1,
                   lambda theta, epsilon, relation, delta, params: alg2_update(

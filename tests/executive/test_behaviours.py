@@ -101,7 +101,7 @@ def bound_scoop_step():
 
 
 def cannot_tell(reason="egg is not in view"):
-    return Observation(None, None, np.zeros(1), None, None, cannot_tell=reason)
+    return Observation(None, None, None, None, None, cannot_tell=reason)
 
 
 def seen(relation, delta_m, bound_m):

@@ -185,16 +185,17 @@ def test_group_without_recovery_does_not_restart():
 
 
 class CannotTellAttempt(ScriptedAttempt):
-    """An attempt whose check could not tell: no S, no δ, a reason."""
+    """An attempt whose check could not tell S, saying why; δ as scripted (None: unmeasured)."""
 
-    def __init__(self, step, script):
+    def __init__(self, step, script, reason="lid's region is lost"):
         super().__init__(step, script)
+        self.reason = reason
         self.blackboard.register_key("cannot_tell", access=py_trees.common.Access.WRITE)
 
     def update(self):
         status = super().update()
         if status is not Status.RUNNING:
-            self.blackboard.cannot_tell = "lid's region is lost" if self.blackboard.relation is None else None
+            self.blackboard.cannot_tell = self.reason if self.blackboard.relation is None else None
         return status
 
 
@@ -209,6 +210,21 @@ def test_a_miss_the_camera_could_not_tell_leaves_theta_and_epsilon_as_they_were(
     assert first["relation"] == "cannot_tell" and first["cannot_tell"] == "lid's region is lost"
     assert (first["theta_next"], first["epsilon_next"]) == ([-6.0], 3.0)  # nothing learnt from it
     assert (second["theta"], second["theta_next"], second["epsilon_next"]) == ([-6.0], [-3.0], 1.5)
+
+
+def test_undecided_votes_over_two_seen_regions_teach_alg1_their_delta_but_not_alg2_which_reads_s():
+    undecided = "the votes do not decide (0 px for A, 0 px for B of 5 usable)"
+    scoop = make_step("scoop", theta0=0.0, eta=0.5, max_attempts=3)
+    context = RunContext(world=FakeWorld(), eye=None)
+    script = [(None, [0.06], Status.FAILURE), (Relation.ONE_WAY_DOWN, [0.01], Status.SUCCESS)]
+    loop = PolicyLoop("loop", CannotTellAttempt(scoop, script, undecided), scoop, context)
+    assert tick_until_done(loop, context)[-1] is Status.SUCCESS
+    assert loop.attempts[0]["relation"] == "cannot_tell" and loop.attempts[0]["theta_next"] == [-0.03]
+    insert = make_step("insert", theta0=-6.0, eta=0.5, epsilon0=3.0, eta_epsilon=0.5, epsilon_min=0.5)
+    script = [(None, [0.06], Status.FAILURE), (Relation.MUTUAL, [0.0], Status.SUCCESS)]
+    loop = PolicyLoop("loop", CannotTellAttempt(insert, script, undecided), insert, context)
+    assert tick_until_done(loop, context)[-1] is Status.SUCCESS
+    assert (loop.attempts[0]["theta_next"], loop.attempts[0]["epsilon_next"]) == ([-6.0], 3.0)
 
 
 def test_a_policy_loop_runs_whatever_rule_its_template_names():

@@ -76,7 +76,7 @@ def test_a_cut_region_that_no_longer_shows_its_colours_is_lost_not_judged():
     """The egg pushed away: its last region stands in, over bare pan — which, not being the
     check's other region, does not count as covering it."""
     observation = check(compose(PAN, BLADE_APART), BLADE_APART, LOST_MATCH_SHARE - 0.2)
-    assert observation.relation is None
+    assert observation.relation is None and observation.delta_m is None
     assert observation.cannot_tell == "egg's region is lost (no cut found it; only 0.30 of it shows its colours)"
 
 
@@ -162,4 +162,5 @@ def test_a_mutual_goal_is_not_reached_on_a_strip_along_a_region_too_big_at_one_e
     eye = eye_on(compose(card, sleeve), StillRegions({"sleeve": sleeve_region, "card": card}))
     wanting_inside = eye.check_pair("sleeve", "card", DeltaSpec(), "sleeve vs card", Relation.MUTUAL)
     assert wanting_inside.relation is None and wanting_inside.cannot_tell.startswith("the votes do not decide")
+    assert wanting_inside.delta_m is not None  # both regions seen: δ measured (here of no components)
     assert eye.check_pair("sleeve", "card", DeltaSpec(), "sleeve vs card").relation is Relation.MUTUAL
