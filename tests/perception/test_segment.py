@@ -101,11 +101,16 @@ def synthetic_egg(centre_uv, hand: bool) -> np.ndarray:
     return image
 
 
-def test_search_finds_the_moved_egg_not_the_white_hand_where_it_was():
-    template = synthetic_egg((60, 60), hand=False)
+def egg_to_find(centre_uv):
+    """The synthetic egg's mask at ``centre_uv``, its reference colours and its expected labels."""
+    template = synthetic_egg(centre_uv, hand=False)
     mask = np.any(template != (40, 40, 45), axis=-1)
     colours = reference_colours(template, mask)
-    expected = colour_labels(template, colours, 120.0)
+    return mask, colours, colour_labels(template, colours, 120.0)
+
+
+def test_search_finds_the_moved_egg_not_the_white_hand_where_it_was():
+    mask, colours, expected = egg_to_find((60, 60))
     moved = synthetic_egg((72, 55), hand=True)
     shift, share = best_label_match_shift(moved, mask, expected, colours, 120.0, radius_px=24)
     np.testing.assert_allclose(shift, [12, -5])
@@ -128,10 +133,7 @@ def test_colour_labels_are_the_nearest_colour_within_tolerance_first_of_ties():
 
 
 def test_the_whole_frame_search_finds_the_egg_far_from_where_it_was_but_not_one_of_two_look_alikes():
-    template = synthetic_egg((30, 30), hand=False)
-    mask = np.any(template != (40, 40, 45), axis=-1)
-    colours = reference_colours(template, mask)
-    expected = colour_labels(template, colours, 120.0)
+    mask, colours, expected = egg_to_find((30, 30))
     far = synthetic_egg((125, 90), hand=True)
     shift, share = only_match_shift(far, mask, expected, colours, 120.0, min_share=0.7, margin=0.15)
     np.testing.assert_allclose(shift, [95, 60])
