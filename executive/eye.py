@@ -69,9 +69,10 @@ class Observation:
     why: a region out of view or lost, or votes that do not decide) — never a guess.
     delta_m: the components the step uses [m] — None when a region is out of view or lost,
     measured when both are seen even if the votes do not decide S; delta_norm_m: their norm
-    (None when the step uses none, or δ is unmeasured); delta_bound_m: how far |δ| may be off [m] — one standard
-    deviation of each region's centre on the δ plane (its tracking spread and its pixels'
-    size there), combined over the components used; frame_path: the picture, if saved.
+    (None when the step uses none, or δ is unmeasured); delta_bound_m: how far |δ| may be off
+    [m] — one standard deviation of each region's centre on the δ plane (its tracking spread
+    and its pixels' size there), combined over the components used; frame_path: the picture,
+    if saved.
     """
 
     relation: Relation | None
