@@ -117,7 +117,8 @@ def light_gains(image: np.ndarray, views: tuple[tuple[ObjectView, tuple[np.ndarr
     Read where only that object's region is, where the camera sees the object itself or a third
     object. A third object can cover most of such a region, so a median would follow it; instead
     one scene light is chosen first, the candidate gain (from single pixels of both objects, and
-    no change at all) under which most of both objects' pixels match their templates, refined to
+    no change at all) under which the largest shares of the two objects' pixels, summed, match
+    their templates (each object weighs as one, however many pixels it shows), refined to
     the median ratio of the pixels it explains. Each object's gain is then the median ratio
     over its own pixels that match under the scene light, which allows for its own shading. An
     object with too few matching pixels keeps the scene light. A ratio is read only in channels
@@ -135,9 +136,13 @@ def light_gains(image: np.ndarray, views: tuple[tuple[ObjectView, tuple[np.ndarr
     if np.isnan(picked).any():  # a dark channel: the pixel's other channels' mean ratio stands for it
         picked = np.where(np.isnan(picked), np.nanmean(picked, axis=1, keepdims=True), picked)
     candidates = np.clip(np.vstack([np.ones(3), picked]), *params.gain_limits)
-    residual = _residuals_under(candidates, seen, expected)
-    inliers = np.count_nonzero(residual <= params.gain_inlier_tolerance, axis=1)
-    best = candidates[int(np.argmax(inliers))]
+    explained_by = _residuals_under(candidates, seen, expected) <= params.gain_inlier_tolerance
+    # Each object's samples weigh as one: a bar that covers most of the larger object's own
+    # pixels, reaching no farther than the pair, must not outvote the smaller one, seen whole.
+    first_count = len(samples[0][0])
+    shares = [np.count_nonzero(part, axis=1) / max(part.shape[1], 1)
+              for part in (explained_by[:, :first_count], explained_by[:, first_count:])]
+    best = candidates[int(np.argmax(shares[0] + shares[1]))]
     # The candidate is one noisy pixel's ratio (a few percent off); the light is the median ratio
     # of every pixel it explains — what an object too hidden to measure its own is lit by.
     explained = colour.l1(seen - best * expected) <= params.gain_inlier_tolerance

@@ -44,6 +44,28 @@ def test_light_gain_is_found_under_a_third_object_hiding_most_of_a_sheet():
     assert np.allclose(gain_red, gain_rgb, atol=0.06)
 
 
+def test_a_bar_over_most_of_the_larger_sheets_own_pixels_does_not_outvote_the_smaller_seen_whole():
+    """Two mauve sheets; a pale grey bar, reaching no farther than the pair (the ring's palette
+    does not know it), hides three quarters of the larger one's own pixels. A plausible light,
+    less red and more green, turns that sheet's template into the bar's grey: counted pixel by
+    pixel, its bar would set the scene's light and leave the smaller sheet, seen whole, matching
+    nothing. Each sheet's share weighs as one, and both gains are the light's."""
+    small = flat_view(rectangle(10, 26, 10, 30), np.array([198, 160, 188], np.uint8))
+    large = flat_view(rectangle(30, 110, 40, 118), np.array([205, 159, 200], np.uint8))
+    light_rgb = np.array([1.03, 1.08, 1.14])
+    image = compose(large, small).astype(np.float32)
+    image[large.mask | small.mask] *= light_rgb
+    image[rectangle(50, 110, 40, 118)] = (194, 192, 199)
+    image = with_noise(np.clip(image, 0, 255).astype(np.uint8), np.random.default_rng(8), 4.0)
+    params = HierarchyParams()
+    own = [template_fit.own_samples(view, other.mask, params.max_gain_samples)
+           for view, other in ((small, large), (large, small))]
+    assert len(own[1][0]) > 2 * len(own[0][0])
+    gain_small, gain_large = template_fit.light_gains(image, ((small, own[0]), (large, own[1])), params)
+    assert np.allclose(gain_small, light_rgb, atol=0.03)
+    assert np.allclose(gain_large, light_rgb, atol=0.03)
+
+
 def test_a_blue_sheet_too_dark_in_red_to_read_its_ratio_still_gives_the_lights_green_and_blue():
     """Every pixel of the blue sheet is darker than DARKEST_RATIO_LEVEL in red; the other sheet
     shows too few pixels of its own to measure a light. The light's green and blue are read off
