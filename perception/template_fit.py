@@ -139,13 +139,12 @@ def light_gains(image: np.ndarray, views: tuple[tuple[ObjectView, tuple[np.ndarr
     explained_by = _residuals_under(candidates, seen, expected) <= params.gain_inlier_tolerance
     # Each object's samples weigh as one: a bar that covers most of the larger object's own
     # pixels, reaching no farther than the pair, must not outvote the smaller one, seen whole.
-    first_count = len(samples[0][0])
-    shares = [np.count_nonzero(part, axis=1) / max(part.shape[1], 1)
-              for part in (explained_by[:, :first_count], explained_by[:, first_count:])]
-    best = candidates[int(np.argmax(shares[0] + shares[1]))]
+    shares = sum(np.count_nonzero(part, axis=1) / max(part.shape[1], 1)
+                 for part in np.split(explained_by, [len(samples[0][0])], axis=1))
+    chosen = int(np.argmax(shares))
+    best, explained = candidates[chosen], explained_by[chosen]
     # The candidate is one noisy pixel's ratio (a few percent off); the light is the median ratio
     # of every pixel it explains — what an object too hidden to measure its own is lit by.
-    explained = colour.l1(seen - best * expected) <= params.gain_inlier_tolerance
     scene_gain = best if np.count_nonzero(explained) < params.min_gain_samples else \
         np.clip(_channel_medians(ratios[explained]), *params.gain_limits)
     gains = []
