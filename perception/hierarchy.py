@@ -19,7 +19,9 @@ evidence:
    fewer than ``min_overlap_px`` is a real overlap too small to judge (inconclusive).
 2. Each template is brought onto the frame from the pixels only its object covers, but those
    the colours seen just around the pair explain (a bar across them that reaches beyond): a
-   per-channel light gain (robust to a third object hiding most of them), the shift of up to
+   per-channel light gain (robust to a third object hiding most of them; read again from the
+   pixels nearer the lit template than those colours, as their tolerance cuts into the noise of
+   a sheet of a colour a little beyond it and biases the light), the shift of up to
    ``boundary_margin_px`` that best aligns its texture there and its outline (a plain sheet
    has only its outline to go by: the pixels along it that the moved region leaves uncovered
    should look like the surroundings, those it covers like the template; a colour seen well
@@ -378,6 +380,12 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
     own_a = template_fit.beyond_palette(all_own_a, image, palette, params)
     own_b = template_fit.beyond_palette(all_own_b, image, palette, params)
     gain_a, gain_b = template_fit.light_gains(image, ((view_a, own_a), (view_b, own_b)), params)
+    if len(palette):  # the palette's tolerance cut into the sheets' noise: read the light again
+        own_a = template_fit.nearer_template_than_palette(all_own_a, image, view_a, gain_a, palette,
+                                                          params.vote_margin)
+        own_b = template_fit.nearer_template_than_palette(all_own_b, image, view_b, gain_b, palette,
+                                                          params.vote_margin)
+        gain_a, gain_b = template_fit.light_gains(image, ((view_a, own_a), (view_b, own_b)), params)
     outline_a = template_fit.outline_samples(image, view_a, view_b.mask, all_own_a, palette, params)
     outline_b = template_fit.outline_samples(image, view_b, view_a.mask, all_own_b, palette, params)
     fit_a = template_fit.fit_template(image, view_a, own_a, gain_a, params, outline_a, palette)

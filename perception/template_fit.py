@@ -64,6 +64,37 @@ def beyond_palette(own: tuple[np.ndarray, np.ndarray], image: np.ndarray, palett
     return ys[keep], xs[keep]
 
 
+def nearer_template_than_palette(own: tuple[np.ndarray, np.ndarray], image: np.ndarray, view: ObjectView,
+                                 gain: np.ndarray, palette: np.ndarray, margin: float) -> tuple[np.ndarray, np.ndarray]:
+    """The samples (rows, columns) whose colour is nearer the template lit by ``gain`` than every
+    colour of the palette, by ``margin`` (L1; the frame's colour the mean over the sample's 3x3
+    patch, with a ninth of the noise's variance). Of an object's own samples, after a first light from those
+    beyond_palette keeps: a sheet whose colour lies a little beyond palette_tolerance of a bar's
+    keeps there only the samples its noise moved away from the bar, and a light read off them is
+    off by as much (2 % in red and in blue for a pink sheet 46 grey levels from a grey bar);
+    split halfway instead, the noise has nowhere to push the samples kept. A sheet of the
+    palette's own colour keeps none, as it keeps none beyond the palette."""
+    ys, xs = own
+    if len(palette) == 0 or ys.size == 0:
+        return own
+    seen = _patch_means(image, own)
+    expected = view.appearance[ys, xs] * gain.astype(np.float32)
+    keep = _palette_distances(seen, palette).min(axis=1) > colour.l1(seen - expected) + margin
+    return ys[keep], xs[keep]
+
+
+def _patch_means(image: np.ndarray, points: tuple[np.ndarray, np.ndarray]) -> np.ndarray:
+    """The mean colour (float32, Nx3) over each point's 3x3 patch (rows, columns), the image's
+    edge rows and columns repeated beyond it."""
+    ys, xs = points
+    height, width = image.shape[:2]
+    total = np.zeros((ys.size, 3), np.float32)
+    for rows in (np.maximum(ys - 1, 0), ys, np.minimum(ys + 1, height - 1)):
+        for cols in (np.maximum(xs - 1, 0), xs, np.minimum(xs + 1, width - 1)):
+            total += image[rows, cols]
+    return total / np.float32(9.0)
+
+
 def _palette_distances(seen: np.ndarray, palette: np.ndarray) -> np.ndarray:
     """Each colour's (Nx3) L1 distance to each of the palette's (Kx3): NxK."""
     return colour.l1(seen[:, None, :] - palette[None])

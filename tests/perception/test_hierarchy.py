@@ -6,6 +6,7 @@ import dataclasses
 import numpy as np
 import pytest
 
+from perception import surroundings, template_fit
 from perception.hierarchy import HierarchyParams, ObjectView, PixelLabel, Relation, estimate_hierarchy
 from tests.perception.synthetic import (
     ARM_RGB,
@@ -514,6 +515,35 @@ def test_a_sheets_light_is_read_off_its_own_pixels_not_a_bar_across_them_that_re
         errors_without_surroundings.append(np.abs(np.array(blind.gain_a) - light_rgb).max())
     assert max(errors) <= 0.03
     assert sum(error > 0.06 for error in errors_without_surroundings) >= 3
+
+
+def test_a_sheet_a_little_beyond_the_palette_tolerance_of_a_bar_is_lit_as_it_is_not_as_its_cut_noise():
+    """Two pink sheets 46 and 33 grey levels (L1) from a grey bar across the frame, which the
+    ring's palette knows: palette_tolerance (40) lies within the sheets' noise (sigma 8), and the
+    samples beyond it are those the noise pushed away from grey. The light read off those alone
+    is too red and too blue; the samples split halfway between each lit template and the bar
+    give the light itself, to its grey level's quantum."""
+    pink_a = flat_view(rectangle(20, 80, 20, 100), np.array([223, 174, 184], np.uint8))
+    pink_b = flat_view(rectangle(50, 110, 60, 140), np.array([211, 173, 180], np.uint8))
+    light_rgb = np.array([1.015, 1.07, 1.12])
+    lit = compose(pink_b, pink_a).astype(np.float32)
+    lit[pink_a.mask | pink_b.mask] *= light_rgb
+    lit[20:34, :] = (195, 194, 199)
+    lit = np.clip(lit, 0, 255).astype(np.uint8)
+    params = HierarchyParams()
+    errors, errors_of_the_cut = [], []
+    for seed in range(10):
+        image = with_noise(lit, np.random.default_rng(seed), 8.0)
+        result = estimate_hierarchy(image, pink_a, pink_b)
+        errors.append(np.abs(np.array([result.gain_a, result.gain_b]) - light_rgb).mean())
+        palette = surroundings.palette(image, pink_a.mask | pink_b.mask, None, params)
+        cut = [template_fit.beyond_palette(template_fit.own_samples(view, other.mask, params.max_gain_samples),
+                                           image, palette, params)
+               for view, other in ((pink_a, pink_b), (pink_b, pink_a))]
+        gains_of_the_cut = template_fit.light_gains(image, ((pink_a, cut[0]), (pink_b, cut[1])), params)
+        errors_of_the_cut.append(np.abs(np.array(gains_of_the_cut) - light_rgb).mean())
+    assert np.mean(errors) <= 0.008
+    assert np.mean(errors_of_the_cut) >= 0.012
 
 
 def test_a_strip_of_the_hidden_side_beside_a_third_body_leaves_one_way_unsure():

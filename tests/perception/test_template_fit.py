@@ -103,6 +103,22 @@ def test_own_samples_the_surroundings_explain_are_not_the_objects():
     assert len(ys) == 0
 
 
+def test_own_samples_nearer_the_lit_template_than_the_palette_are_kept_and_none_of_the_palettes_own_colour():
+    """A bar of the palette's grey lies across most of the red sheet's own pixels: the samples
+    kept are the red ones; a sheet of the bar's own colour keeps none."""
+    image = compose(GREEN_SHEET, RED_SHEET)
+    image[rectangle(20, 60, 0, 160)] = ARM_RGB
+    image = with_noise(image, np.random.default_rng(3), 8.0)
+    palette = np.array([ARM_RGB], np.float32)
+    own = template_fit.own_samples(RED_SHEET, GREEN_SHEET.mask, 400)
+    ys, xs = template_fit.nearer_template_than_palette(own, image, RED_SHEET, np.ones(3), palette, 10.0)
+    assert (ys >= 60).all() and len(ys) == np.count_nonzero(own[0] >= 60)
+    grey = flat_view(rectangle(20, 60, 20, 100), ARM_RGB)
+    ys, _ = template_fit.nearer_template_than_palette(template_fit.own_samples(grey, None, 400), image, grey,
+                                                      np.ones(3), palette, 10.0)
+    assert len(ys) == 0
+
+
 def test_a_template_off_by_a_pixel_is_shifted_back_and_its_tolerance_measured():
     striped = np.zeros((120, 160, 3), np.uint8)
     striped[RED_SHEET.mask] = RED_RGB
