@@ -66,14 +66,16 @@ def beyond_palette(own: tuple[np.ndarray, np.ndarray], image: np.ndarray, palett
 
 def nearer_template_than_palette(own: tuple[np.ndarray, np.ndarray], image: np.ndarray, view: ObjectView,
                                  gain: np.ndarray, palette: np.ndarray, margin: float) -> tuple[np.ndarray, np.ndarray]:
-    """The samples (rows, columns) whose colour is nearer the template lit by ``gain`` than every
-    colour of the palette, by ``margin`` (L1; the frame's colour the mean over the sample's 3x3
-    patch, with a ninth of the noise's variance). Of an object's own samples, after a first light from those
-    beyond_palette keeps: a sheet whose colour lies a little beyond palette_tolerance of a bar's
-    keeps there only the samples its noise moved away from the bar, and a light read off them is
-    off by as much (2 % in red and in blue for a pink sheet 46 grey levels from a grey bar);
-    split halfway instead, the noise has nowhere to push the samples kept. A sheet of the
-    palette's own colour keeps none, as it keeps none beyond the palette."""
+    """The samples (rows, columns) nearer the template lit by ``gain`` than every colour of the
+    palette, by ``margin`` [grey levels, L1]: a sample's colour is the frame's mean over its 3x3
+    patch (a ninth of the noise's variance), the template's its own pixel's (it has no noise).
+
+    Of an object's own samples, once those beyond_palette keeps have given a first light: a sheet
+    whose colour lies a little beyond palette_tolerance of a bar's keeps, beyond it, only the
+    samples its noise pushed away from the bar, and a light read off them is off by as much (2 %
+    in red and in blue for a pink sheet 46 grey levels from a grey bar). Halfway between the two
+    colours, the line lies too far from either for the noise to carry a sample across. A sheet
+    of a palette colour keeps none, as beyond_palette keeps none of it."""
     ys, xs = own
     if len(palette) == 0 or ys.size == 0:
         return own
