@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from executive.bench import OPTIMISTIC_BOUND_FACTOR, TrialJob, run_trial, summarise, table
+from tests.executive.subprocesses import sigint_as_from_a_terminal
 from trees import shipped_tasks
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -107,7 +108,7 @@ def _start_bench(tmp_path: Path, task: Path, trials: int) -> subprocess.Popen:
     return subprocess.Popen([sys.executable, "-m", "executive", "bench", str(task),
                              "--trials", str(trials), "--workers", "1", "--json", "--out", str(tmp_path / "out")],
                             cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            start_new_session=True)
+                            start_new_session=True, preexec_fn=sigint_as_from_a_terminal)
 
 
 def _finished_trials(tmp_path: Path) -> int:

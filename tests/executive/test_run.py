@@ -15,6 +15,7 @@ import pytest
 from executive.inspection import render
 from executive.loader import load_task
 from executive.runner import RunOptions, run_task
+from tests.executive.subprocesses import sigint_as_from_a_terminal
 from trees import shipped_tasks
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -68,7 +69,7 @@ def test_killed_run_leaves_valid_json_lines(tmp_path, sent):
     log = tmp_path / "tree.jsonl"
     process = subprocess.Popen([sys.executable, "-m", "executive", "run", "trees/tasks/serve_egg.yaml",
                                 "--out", str(tmp_path)], cwd=ROOT, stdout=subprocess.PIPE,
-                               stderr=subprocess.PIPE, text=True)
+                               stderr=subprocess.PIPE, text=True, preexec_fn=sigint_as_from_a_terminal)
     try:
         for _ in range(600):  # wait (bounded) until the run is well under way
             if log.exists() and log.read_text().count("\n") > 150:
