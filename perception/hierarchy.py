@@ -21,7 +21,7 @@ evidence:
    the colours seen just around the pair explain (a bar across them that reaches beyond): a
    per-channel light gain (robust to a third object hiding most of them; read again from the
    pixels nearer the lit template than those colours, as their tolerance cuts into the noise of
-   a sheet of a colour a little beyond it and biases the light), the shift of up to
+   a sheet of a colour near it and biases the light), the shift of up to
    ``boundary_margin_px`` that best aligns its texture there and its outline (a plain sheet
    has only its outline to go by: the pixels along it that the moved region leaves uncovered
    should look like the surroundings, those it covers like the template; a colour seen well

@@ -71,9 +71,9 @@ def nearer_template_than_palette(own: tuple[np.ndarray, np.ndarray], image: np.n
     patch (a ninth of the noise's variance), the template's its own pixel's (it has no noise).
 
     Of an object's own samples, once those beyond_palette keeps have given a first light: a sheet
-    whose colour lies a little beyond palette_tolerance of a bar's keeps, beyond it, only the
-    samples its noise pushed away from the bar, and a light read off them is off by as much (2 %
-    in red and in blue for a pink sheet 46 grey levels from a grey bar). Halfway between the two
+    whose colour lies near palette_tolerance of a bar's, either side, keeps beyond it only the
+    samples its noise carried away from the bar, and a light read off them is off by as much (2 %
+    in red and in blue for a mauve sheet 30 grey levels from a grey bar). Halfway between the two
     colours, the line lies too far from either for the noise to carry a sample across. A sheet
     of a palette colour keeps none, as beyond_palette keeps none of it."""
     ys, xs = own

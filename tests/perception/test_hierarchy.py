@@ -517,10 +517,10 @@ def test_a_sheets_light_is_read_off_its_own_pixels_not_a_bar_across_them_that_re
     assert sum(error > 0.06 for error in errors_without_surroundings) >= 3
 
 
-def test_a_sheet_a_little_beyond_the_palette_tolerance_of_a_bar_is_lit_as_it_is_not_as_its_cut_noise():
-    """Two pink sheets 46 and 33 grey levels (L1) from a grey bar across the frame, which the
+def test_sheets_near_the_palette_tolerance_of_a_bar_are_lit_as_they_are_not_as_their_cut_noise():
+    """Two pink sheets 46 and 31 grey levels (L1) from a grey bar across the frame, which the
     ring's palette knows: palette_tolerance (40) lies within the sheets' noise (sigma 8), and the
-    samples beyond it are those the noise pushed away from grey. The light read off those alone
+    samples beyond it are those the noise carried away from grey. The light read off those alone
     is too red and too blue; the samples split halfway between each lit template and the bar
     give the light itself, to its grey level's quantum."""
     pink_a = flat_view(rectangle(20, 80, 20, 100), np.array([223, 174, 184], np.uint8))
