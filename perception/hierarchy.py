@@ -385,7 +385,7 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
                                                              params.vote_margin)
         nearer_b = template_fit.nearer_template_than_palette(all_own_b, image, view_b, gain_b, palette,
                                                              params.vote_margin)
-        if not (_same_samples(nearer_a, own_a) and _same_samples(nearer_b, own_b)):
+        if not all(map(np.array_equal, nearer_a + nearer_b, own_a + own_b)):  # rows and columns alike
             own_a, own_b = nearer_a, nearer_b
             gain_a, gain_b = template_fit.light_gains(image, ((view_a, own_a), (view_b, own_b)), params)
     outline_a = template_fit.outline_samples(image, view_a, view_b.mask, all_own_a, palette, params)
@@ -843,11 +843,6 @@ def _shifted_mask(mask: np.ndarray, shift_yx: tuple[int, int], box: tuple[int, i
     (y0, y1, x0, x1): mask[y + dy, x + dx] at (y, x), its edge rows and columns repeated beyond
     the frame (bool)."""
     return colour.window(mask.view(np.uint8), box, shift_yx).view(bool)
-
-
-def _same_samples(first: tuple[np.ndarray, np.ndarray], second: tuple[np.ndarray, np.ndarray]) -> bool:
-    """Whether two selections (rows, columns) of the same samples, in their order, are one."""
-    return first[0].size == second[0].size and bool((first[0] == second[0]).all() and (first[1] == second[1]).all())
 
 
 def _rgb(gain: np.ndarray) -> tuple[float, float, float]:
