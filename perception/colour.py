@@ -59,6 +59,23 @@ def l1(difference: np.ndarray) -> np.ndarray:
     return np.abs(difference[..., 0]) + np.abs(difference[..., 1]) + np.abs(difference[..., 2])
 
 
+def l1_between(first: np.ndarray, second: np.ndarray) -> np.ndarray:
+    """Each of N colours' (float32, Nx3) L1 distance to each of K others (Kx3): NxK."""
+    return l1(first[:, None, :] - second[None])
+
+
+def patch_means(image: np.ndarray, points: tuple[np.ndarray, np.ndarray]) -> np.ndarray:
+    """The mean colour (float32, Nx3) over each point's 3x3 patch (rows, columns), the image's
+    edge rows and columns repeated beyond it."""
+    ys, xs = points
+    height, width = image.shape[:2]
+    total = np.zeros((ys.size, 3), np.float32)
+    for rows in (np.maximum(ys - 1, 0), ys, np.minimum(ys + 1, height - 1)):
+        for cols in (np.maximum(xs - 1, 0), xs, np.minimum(xs + 1, width - 1)):
+            total += image[rows, cols]
+    return total / np.float32(9.0)
+
+
 def pairwise_l1(colours: np.ndarray) -> np.ndarray:
     """The NxN L1 distances between N uint8 RGB colours (int16), channel by channel: several
     times faster than over a trailing axis of 3."""

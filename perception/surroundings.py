@@ -10,10 +10,11 @@ from typing import TYPE_CHECKING
 import cv2
 import numpy as np
 
-from perception import colour
+from perception import colour, template_fit
 
-if TYPE_CHECKING:  # the estimator's parameters; it imports this module
-    from perception.hierarchy import HierarchyParams
+if TYPE_CHECKING:  # the estimator's types; it imports this module
+    from perception.hierarchy import HierarchyParams, ObjectView
+    from perception.template_fit import TemplateFit
 
 
 def palette(image: np.ndarray, union_mask: np.ndarray, occluder_mask: np.ndarray | None,
@@ -41,9 +42,69 @@ def palette(image: np.ndarray, union_mask: np.ndarray, occluder_mask: np.ndarray
     picks = colour.evenly_spaced(ring_indices.size, params.palette_samples)
     ys, xs = np.divmod(ring_indices[picks], ring.shape[1])
     samples = image[y0 + 2 * ys, x0 + 2 * xs]
-    colours = samples.astype(np.float32)
-    needed = params.palette_share * len(colours)
     alike = colour.pairwise_l1(samples) <= params.palette_tolerance
+    return _dominant_colours(samples.astype(np.float32), alike, params.palette_share * len(samples), params)
+
+
+def over_own_pixels(image: np.ndarray, view: ObjectView, other: ObjectView, own: tuple[np.ndarray, np.ndarray],
+                    fit: TemplateFit, other_fit: TemplateFit, known: np.ndarray,
+                    params: HierarchyParams) -> np.ndarray:
+    """Up to ``palette_size`` colours (float32, Kx3) of a third body lying over the object's own
+    pixels, where its fitted template does not explain them: a bar across the pair that reaches
+    no farther than it, which the ring does not see. ``own``: the object's own samples
+    (template_fit.own_samples); ``fit``, ``other_fit``: the two templates' shifts, gains and
+    tolerances; ``known``: the palette (a colour it explains is not new).
+
+    Read at the samples farther than boundary_margin_px inside the region and than twice it from
+    the other's (a region drawn a pixel or two off puts the other object's pixels there), each as
+    its 3x3 mean colour against the lit template's 3x3 mean: beyond the fit's tolerance, and
+    farther than palette_tolerance from every known colour. Each colour stands for at least
+    palette_share of those samples, as the ring's do, and as many of them as a side needs votes
+    (min_side_votes_px; a sample stands for a few pixels of its grid); none lies
+    within twice vote_margin of a colour either lit template shows (a region drawn too small
+    leaves its object's pixels among the other's own, and they must still vote for it).
+    """
+    margin = params.boundary_margin_px
+    inner = template_fit.mask_around(view.mask, own, margin).all(axis=0)
+    ys, xs = own[0][inner], own[1][inner]
+    if ys.size < params.min_gain_samples:
+        return np.zeros((0, 3), np.float32)
+    seen = colour.patch_means(image, (ys, xs))
+    expected = colour.patch_means(view.appearance, _shifted_points((ys, xs), fit.shift_yx, view.mask.shape))
+    unexplained = colour.l1(seen - expected * fit.gain.astype(np.float32)) > fit.tolerance
+    if len(known):
+        unexplained &= colour.l1_between(seen, known).min(axis=1) > params.palette_tolerance
+    needed = max(params.min_side_votes_px, params.palette_share * ys.size)
+    if np.count_nonzero(unexplained) < needed:  # most estimates: nothing over the object's own pixels
+        return np.zeros((0, 3), np.float32)
+    unexplained[unexplained] = ~template_fit.mask_around(
+        other.mask, (ys[unexplained], xs[unexplained]), 2 * margin).any(axis=0)
+    colours = seen[unexplained]
+    alike = colour.l1_between(colours, colours) <= params.palette_tolerance
+    found = _dominant_colours(colours, alike, needed, params)
+    if len(found) == 0:
+        return found
+    shown = np.vstack([_lit_template_colours(view, fit, params), _lit_template_colours(other, other_fit, params)])
+    return found[colour.l1_between(found, shown).min(axis=1) > 2 * params.vote_margin]
+
+
+def _shifted_points(points: tuple[np.ndarray, np.ndarray], shift_yx: tuple[int, int],
+                    shape_hw: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray]:
+    """The points (rows, columns) moved by the shift, clipped to the frame."""
+    (ys, xs), (dy, dx) = points, shift_yx
+    return np.clip(ys + dy, 0, shape_hw[0] - 1), np.clip(xs + dx, 0, shape_hw[1] - 1)
+
+
+def _lit_template_colours(view: ObjectView, fit: TemplateFit, params: HierarchyParams) -> np.ndarray:
+    """The template's colours (float32, Nx3) on a grid over its whole region, lit by its gain."""
+    ys, xs = template_fit.own_samples(view, None, params.max_gain_samples)
+    return view.appearance[ys, xs] * fit.gain.astype(np.float32)
+
+
+def _dominant_colours(colours: np.ndarray, alike: np.ndarray, needed: float, params: HierarchyParams) -> np.ndarray:
+    """Up to ``palette_size`` colours (float32, Kx3) that each stand for at least ``needed`` of
+    the colours (float32, Nx3; ``alike``: NxN, which lie within palette_tolerance of which): the
+    most common first, each the median of the colours near it, which it then explains."""
     palette: list[np.ndarray] = []
     while len(palette) < params.palette_size and len(colours) >= max(needed, 1):
         support = np.count_nonzero(alike, axis=1)

@@ -60,7 +60,7 @@ def beyond_palette(own: tuple[np.ndarray, np.ndarray], image: np.ndarray, palett
     ys, xs = own
     if len(palette) == 0 or ys.size == 0:
         return own
-    keep = _palette_distances(image[ys, xs].astype(np.float32), palette).min(axis=1) > params.palette_tolerance
+    keep = colour.l1_between(image[ys, xs].astype(np.float32), palette).min(axis=1) > params.palette_tolerance
     return ys[keep], xs[keep]
 
 
@@ -79,27 +79,10 @@ def nearer_template_than_palette(own: tuple[np.ndarray, np.ndarray], image: np.n
     ys, xs = own
     if len(palette) == 0 or ys.size == 0:
         return own
-    seen = _patch_means(image, own)
+    seen = colour.patch_means(image, own)
     expected = view.appearance[ys, xs] * gain.astype(np.float32)
-    keep = _palette_distances(seen, palette).min(axis=1) > colour.l1(seen - expected) + margin
+    keep = colour.l1_between(seen, palette).min(axis=1) > colour.l1(seen - expected) + margin
     return ys[keep], xs[keep]
-
-
-def _patch_means(image: np.ndarray, points: tuple[np.ndarray, np.ndarray]) -> np.ndarray:
-    """The mean colour (float32, Nx3) over each point's 3x3 patch (rows, columns), the image's
-    edge rows and columns repeated beyond it."""
-    ys, xs = points
-    height, width = image.shape[:2]
-    total = np.zeros((ys.size, 3), np.float32)
-    for rows in (np.maximum(ys - 1, 0), ys, np.minimum(ys + 1, height - 1)):
-        for cols in (np.maximum(xs - 1, 0), xs, np.minimum(xs + 1, width - 1)):
-            total += image[rows, cols]
-    return total / np.float32(9.0)
-
-
-def _palette_distances(seen: np.ndarray, palette: np.ndarray) -> np.ndarray:
-    """Each colour's (Nx3) L1 distance to each of the palette's (Kx3): NxK."""
-    return colour.l1(seen[:, None, :] - palette[None])
 
 
 # A channel of a template darker than this gives no ratio worth reading (sensor noise of a few
@@ -230,6 +213,18 @@ def edge_samples(view: ObjectView, other_mask: np.ndarray | None, margin_px: int
     return picked[:, 1].astype(np.intp) + y0, picked[:, 0].astype(np.intp) + x0
 
 
+def mask_around(mask: np.ndarray, points: tuple[np.ndarray, np.ndarray], radius_px: int) -> np.ndarray:
+    """The HxW bool mask over each point's (2r+1)² square (rows, columns; its edge rows and
+    columns repeated beyond the frame): (2r+1)²xN bool, ``.all(axis=0)`` for the points whose
+    square lies inside it, ``.any(axis=0)`` for those whose square touches it."""
+    ys, xs = points
+    height, width = mask.shape
+    square = shifts_nearest_first(radius_px)
+    rows = np.clip(ys[None] + square[:, :1], 0, height - 1)
+    cols = np.clip(xs[None] + square[:, 1:], 0, width - 1)
+    return np.take(mask.reshape(-1), rows * width + cols)
+
+
 def covering_colours(image: np.ndarray, view: ObjectView, own: tuple[np.ndarray, np.ndarray], palette: np.ndarray,
                      params: HierarchyParams) -> np.ndarray:
     """The palette's colours (Kx3) that lie over the object: nearest, within palette_tolerance, to
@@ -238,12 +233,8 @@ def covering_colours(image: np.ndarray, view: ObjectView, own: tuple[np.ndarray,
     ys, xs = own
     if len(palette) == 0 or ys.size == 0:
         return palette[:0]
-    height, width = view.mask.shape
-    square = shifts_nearest_first(params.boundary_margin_px)  # a sample is inner if its whole square is in
-    rows = np.clip(ys[None] + square[:, :1], 0, height - 1)
-    cols = np.clip(xs[None] + square[:, 1:], 0, width - 1)
-    inner = np.take(view.mask.reshape(-1), rows * width + cols).all(axis=0)
-    distances = _palette_distances(image[ys[inner], xs[inner]].astype(np.float32), palette)
+    inner = mask_around(view.mask, own, params.boundary_margin_px).all(axis=0)
+    distances = colour.l1_between(image[ys[inner], xs[inner]].astype(np.float32), palette)
     explained = distances.min(axis=1) <= params.palette_tolerance
     counts = np.bincount(distances.argmin(axis=1)[explained], minlength=len(palette))
     return palette[counts >= max(1.0, params.palette_share * np.count_nonzero(inner))]
@@ -298,7 +289,7 @@ def fit_template(image: np.ndarray, view: ObjectView, own: tuple[np.ndarray, np.
     residuals = colour.l1(seen[None] - gain * expected)
     on = np.take(view.mask.reshape(-1), flat)
     off = np.full(len(seen), truncation, np.float32) if palette is None or len(palette) == 0 else \
-        np.minimum(_palette_distances(seen, palette).min(axis=1), truncation)
+        np.minimum(colour.l1_between(seen, palette).min(axis=1), truncation)
     costs = np.where(on, np.minimum(residuals, truncation), off[None]).mean(axis=1).tolist()
     # Shifts nearest zero come first; a farther one must be better by shift_gain to be taken.
     best = 0
