@@ -409,8 +409,10 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
     occluder = None if occluder_mask is None else occluder_mask[crop]
     distances = (colour.distance(pixels, lit_a), colour.distance(pixels, lit_b))
     contrast = colour.distance(lit_a, lit_b)
-    over = (surroundings.over_own_pixels(image, view_a, view_b, all_own_a, fit_a, fit_b, palette, params),
-            surroundings.over_own_pixels(image, view_b, view_a, all_own_b, fit_b, fit_a, palette, params))
+    over = (surroundings.over_own_pixels(image, view_a, view_b, all_own_a, fit_a, fit_b, palette, occluder_mask,
+                                         params),
+            surroundings.over_own_pixels(image, view_b, view_a, all_own_b, fit_b, fit_a, palette, occluder_mask,
+                                         params))
     palette_distance = surroundings.palette_distance(pixels, np.vstack([palette, *over]))
 
     def classify_and_decide(rivals=None):

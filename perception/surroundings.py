@@ -47,13 +47,14 @@ def palette(image: np.ndarray, union_mask: np.ndarray, occluder_mask: np.ndarray
 
 
 def over_own_pixels(image: np.ndarray, view: ObjectView, other: ObjectView, own: tuple[np.ndarray, np.ndarray],
-                    fit: TemplateFit, other_fit: TemplateFit, known: np.ndarray,
+                    fit: TemplateFit, other_fit: TemplateFit, known: np.ndarray, occluder_mask: np.ndarray | None,
                     params: HierarchyParams) -> np.ndarray:
     """Up to ``palette_size`` colours (float32, Kx3) of a third body lying over the object's own
     pixels, where its fitted template does not explain them: a bar across the pair that reaches
     no farther than it, which the ring does not see. ``own``: the object's own samples
     (template_fit.own_samples); ``fit``, ``other_fit``: the two templates' shifts, gains and
-    tolerances; ``known``: the palette (a colour it explains is not new).
+    tolerances; ``known``: the palette (a colour it explains is not new); ``occluder_mask``: the
+    robot's own pixels, left out as the ring leaves them out.
 
     Read at the samples farther than boundary_margin_px inside the region and than twice it from
     the other's (a region drawn a pixel or two off puts the other object's pixels there), each as
@@ -66,6 +67,8 @@ def over_own_pixels(image: np.ndarray, view: ObjectView, other: ObjectView, own:
     """
     margin = params.boundary_margin_px
     inner = template_fit.mask_around(view.mask, own, margin).all(axis=0)
+    if occluder_mask is not None:
+        inner &= ~occluder_mask[own]
     ys, xs = own[0][inner], own[1][inner]
     if ys.size < params.min_gain_samples:
         return np.zeros((0, 3), np.float32)
