@@ -44,7 +44,9 @@ evidence:
    ``min_wide_contrast`` over the wide patch), and X is nearer by ``vote_margin``. Pixels of a
    third object match neither and do not vote: the robot's own links (``occluder_mask``), and
    any pixel that the colours seen just around the pair explain about as well — an arm that
-   reaches across the pair shows beyond it too.
+   reaches across the pair shows beyond it too — or a colour seen over either object's own
+   pixels where its fitted template does not explain them (a bar lying within the pair shows
+   over a sheet's print it hides), but none that either template shows.
 5. Votes count only where they are spatially coherent (they survive a morphological opening of
    ``coherence_px``), and a side of the pair has evidence when its coherent votes reach
    ``min_side_votes_px`` pixels and ``min_side_fraction`` of all coherent votes. A one-way
@@ -182,8 +184,9 @@ class HierarchyParams:
     surroundings_px:       the ring, (first, last) pixels beyond both regions, whose colours are
                            those of a third object [px]. Default (6, 14): past a misregistered
                            edge, and near enough to see an arm that reaches across.
-    palette_size:          at most this many colours stand for the ring (0: no third-object
-                           test). Default 4.
+    palette_size:          at most this many colours stand for the ring, and as many for what
+                           lies over each object's own pixels (0: no third-object test).
+                           Default 4.
     palette_tolerance:     a ring colour stands for the ring's samples this near it. Default 40.
     palette_share:         ... and must stand for at least this share of them. Default 0.02.
     palette_samples:       at most this many ring pixels are read for it. Default 160.

@@ -564,6 +564,44 @@ def test_a_strip_of_the_hidden_side_beside_a_third_body_leaves_one_way_unsure():
         assert (result.label_image(image.shape[:2])[58:60, 62:98] == PixelLabel.NEITHER).all()
 
 
+def bar_within_the_pair_over_the_lower_sheets_print(seed: int) -> tuple[np.ndarray, ObjectView, ObjectView]:
+    """Red paper A lies on mauve paper B, printed with a block of dark lines among its own pixels; a
+    bar 26 grey levels from B's paper lies across the overlap and that block, ending inside the
+    pair (the ring around it does not see it)."""
+    paper_a = flat_view(RED_SHEET.mask, np.array([200, 60, 60], np.uint8))
+    printed_b = flat_view(rectangle(50, 100, 60, 114), np.array([205, 172, 194], np.uint8))
+    rows = np.arange(printed_b.mask.shape[0])[:, None]
+    printed_b.appearance[rectangle(82, 98, 88, 104) & (rows % 4 < 2)] = (60, 30, 50)
+    image = compose(printed_b, paper_a)
+    image[55:98, 88:100] = (197, 181, 203)
+    return with_noise(image, np.random.default_rng(seed), 8.0), paper_a, printed_b
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_a_bar_within_the_pair_seen_over_the_lower_sheets_print_does_not_vote_for_that_sheet(seed):
+    """Over the overlap the bar matches B's paper, nearer it than A by far: B's votes, "mutual",
+    with no colour around the pair to explain them. Over B's print the bar matches nothing of B:
+    a third body's colour, which explains the bar in the overlap as well as B does."""
+    image, paper_a, printed_b = bar_within_the_pair_over_the_lower_sheets_print(seed)
+    result = estimate_hierarchy(image, paper_a, printed_b)
+    assert result.relation is Relation.ONE_WAY_UP and result.conclusive and result.votes_b_px == 0
+    without_third_bodies = estimate_hierarchy(image, paper_a, printed_b, HierarchyParams(palette_size=0))
+    assert without_third_bodies.relation is Relation.MUTUAL and without_third_bodies.conclusive
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_a_sheet_showing_beyond_its_drawn_region_is_not_a_third_body_over_the_other(seed):
+    """Green B lies on red A, and a flap of it over A's own pixels, outside B's region as drawn
+    (a tracker's region too small). The flap's green is not A's, but it is B's: taken for a
+    third body, it would explain every vote of B away."""
+    drawn_b = flat_view(rectangle(50, 110, 76, 140), GREEN_RGB)
+    image = compose(RED_SHEET, drawn_b)
+    image[40:78, 56:76] = GREEN_RGB
+    image = with_noise(image, np.random.default_rng(seed), 8.0)
+    result = estimate_hierarchy(image, RED_SHEET, drawn_b)
+    assert result.relation is Relation.ONE_WAY_DOWN and result.conclusive
+
+
 # --- bad input -------------------------------------------------------------------------------
 
 def test_wrong_image_dtype_names_image():
