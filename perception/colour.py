@@ -64,15 +64,20 @@ def l1_between(first: np.ndarray, second: np.ndarray) -> np.ndarray:
     return l1(first[:, None, :] - second[None])
 
 
+# (dy, dx) of a 3x3 patch's nine pixels, read-only: rows, then columns.
+_PATCH_OFFSETS = np.mgrid[-1:2, -1:2].reshape(2, -1)
+_PATCH_OFFSETS.flags.writeable = False
+
+
 def patch_means(image: np.ndarray, points: tuple[np.ndarray, np.ndarray]) -> np.ndarray:
     """The mean colour (float32, Nx3) over each point's 3x3 patch (rows, columns), the image's
-    edge rows and columns repeated beyond it."""
+    edge rows and columns repeated beyond it: one gather of the nine pixels of every patch (the
+    sums are whole numbers, exact in float32 in any order)."""
     ys, xs = points
     height, width = image.shape[:2]
-    total = np.zeros((ys.size, 3), np.float32)
-    for rows in (np.maximum(ys - 1, 0), ys, np.minimum(ys + 1, height - 1)):
-        for cols in (np.maximum(xs - 1, 0), xs, np.minimum(xs + 1, width - 1)):
-            total += image[rows, cols]
+    rows = np.clip(ys[None] + _PATCH_OFFSETS[0][:, None], 0, height - 1)
+    cols = np.clip(xs[None] + _PATCH_OFFSETS[1][:, None], 0, width - 1)
+    total = np.take(image.reshape(-1, 3), rows * width + cols, axis=0).sum(axis=0, dtype=np.float32)
     return total / np.float32(9.0)
 
 

@@ -56,32 +56,30 @@ def over_own_pixels(image: np.ndarray, view: ObjectView, other: ObjectView, own:
     tolerances; ``known``: the palette (a colour it explains is not new); ``occluder_mask``: the
     robot's own pixels, left out as the ring leaves them out.
 
-    Read at the samples farther than boundary_margin_px inside the region and than twice it from
-    the other's (a region drawn a pixel or two off puts the other object's pixels there), each as
-    its 3x3 mean colour against the lit template's 3x3 mean: beyond the fit's tolerance, and
-    farther than palette_tolerance from every known colour. Each colour stands for at least
-    palette_share of those samples, as the ring's do, and as many of them as a side needs votes
-    (min_side_votes_px; a sample stands for a few pixels of its grid); none lies
-    within twice vote_margin of a colour either lit template shows (a region drawn too small
-    leaves its object's pixels among the other's own, and they must still vote for it).
+    Read at the own samples whose 3x3 mean colour lies beyond the fit's tolerance from the lit
+    template's 3x3 mean and farther than palette_tolerance from every known colour, farther than
+    boundary_margin_px inside the region and than twice it from the other's (a region drawn a
+    pixel or two off puts the other object's pixels there). Each colour stands for at least
+    palette_share of the own samples, as the ring's do, and as many as a side needs votes
+    (min_side_votes_px; a sample stands for a few pixels of its grid); none lies within twice
+    vote_margin of a colour either lit template shows (a region drawn too small leaves its
+    object's pixels among the other's own, and they must still vote for it).
     """
-    margin = params.boundary_margin_px
-    inner = template_fit.mask_around(view.mask, own, margin).all(axis=0)
-    if occluder_mask is not None:
-        inner &= ~occluder_mask[own]
-    ys, xs = own[0][inner], own[1][inner]
-    if ys.size < params.min_gain_samples:
-        return np.zeros((0, 3), np.float32)
-    seen = colour.patch_means(image, (ys, xs))
-    expected = colour.patch_means(view.appearance, _shifted_points((ys, xs), fit.shift_yx, view.mask.shape))
+    seen = colour.patch_means(image, own)
+    expected = colour.patch_means(view.appearance, _shifted_points(own, fit.shift_yx, view.mask.shape))
     unexplained = colour.l1(seen - expected * fit.gain.astype(np.float32)) > fit.tolerance
     if len(known):
         unexplained &= colour.l1_between(seen, known).min(axis=1) > params.palette_tolerance
-    needed = max(params.min_side_votes_px, params.palette_share * ys.size)
-    if np.count_nonzero(unexplained) < needed:  # most estimates: nothing over the object's own pixels
+    needed = max(params.min_side_votes_px, params.palette_share * own[0].size)
+    if np.count_nonzero(unexplained) < needed:  # most estimates: nothing over the own pixels
         return np.zeros((0, 3), np.float32)
-    unexplained[unexplained] = ~template_fit.mask_around(
-        other.mask, (ys[unexplained], xs[unexplained]), 2 * margin).any(axis=0)
+    margin = params.boundary_margin_px
+    candidates = (own[0][unexplained], own[1][unexplained])
+    inside = template_fit.mask_around(view.mask, candidates, margin).all(axis=0) & \
+        ~template_fit.mask_around(other.mask, candidates, 2 * margin).any(axis=0)
+    if occluder_mask is not None:
+        inside &= ~occluder_mask[candidates]
+    unexplained[unexplained] = inside
     colours = seen[unexplained]
     alike = colour.l1_between(colours, colours) <= params.palette_tolerance
     found = _dominant_colours(colours, alike, needed, params)
