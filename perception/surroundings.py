@@ -1,6 +1,8 @@
 """What surrounds a pair of regions: the few colours seen in a ring just beyond both, those of a
-third body (an arm reaching across the pair shows beyond it too) and of the table. A pixel they
-explain as well as the nearer template votes for neither (perception.hierarchy, step 4).
+third body (an arm reaching across the pair shows beyond it too) and of the table; and those
+seen over either object's own pixels that its template does not explain (a bar lying within the
+pair, which the ring does not see). A pixel they explain as well as the nearer template votes
+for neither (perception.hierarchy, step 4).
 """
 
 from __future__ import annotations
