@@ -46,3 +46,19 @@ def test_pairwise_l1_is_every_pair_of_colours_distance():
     colours = np.random.default_rng(3).integers(0, 256, (30, 3), dtype=np.uint8)
     expected = np.abs(colours[:, None].astype(int) - colours[None]).sum(-1)
     assert np.array_equal(colour.pairwise_l1(colours), expected)
+
+
+def test_patch_means_are_each_points_3x3_mean_with_the_edge_repeated():
+    image = np.random.default_rng(3).integers(0, 256, (7, 9, 3), dtype=np.uint8)
+    ys, xs = np.array([0, 0, 6, 3, 6]), np.array([0, 8, 0, 4, 8])  # corners, an inner point, a corner
+    padded = np.pad(image.astype(np.float64), ((1, 1), (1, 1), (0, 0)), mode="edge")
+    expected = np.array([padded[y:y + 3, x:x + 3].reshape(-1, 3).mean(axis=0) for y, x in zip(ys, xs)])
+    means = colour.patch_means(image, (ys, xs))
+    assert means.dtype == np.float32 and means.shape == (5, 3)
+    np.testing.assert_allclose(means, expected, rtol=0, atol=1e-4)
+
+
+def test_l1_between_is_each_colours_distance_to_each_other():
+    first = np.array([[0, 0, 0], [10, 20, 30]], np.float32)
+    second = np.array([[1, 2, 3], [10, 20, 30], [255, 0, 0]], np.float32)
+    np.testing.assert_array_equal(colour.l1_between(first, second), [[6, 60, 255], [54, 0, 295]])
