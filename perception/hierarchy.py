@@ -383,10 +383,12 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
     own_a = template_fit.beyond_palette(all_own_a, image, palette, params)
     own_b = template_fit.beyond_palette(all_own_b, image, palette, params)
     gain_a, gain_b = template_fit.light_gains(image, ((view_a, own_a), (view_b, own_b)), params)
+    # The own samples' 3x3 mean colours: what the light's second read and the colours over them read.
+    own_means_a, own_means_b = colour.patch_means(image, all_own_a), colour.patch_means(image, all_own_b)
     if len(palette):  # the palette's tolerance may have cut into the sheets' noise: read the light again
-        nearer_a = template_fit.nearer_template_than_palette(all_own_a, image, view_a, gain_a, palette,
+        nearer_a = template_fit.nearer_template_than_palette(all_own_a, own_means_a, view_a, gain_a, palette,
                                                              params.vote_margin)
-        nearer_b = template_fit.nearer_template_than_palette(all_own_b, image, view_b, gain_b, palette,
+        nearer_b = template_fit.nearer_template_than_palette(all_own_b, own_means_b, view_b, gain_b, palette,
                                                              params.vote_margin)
         if not all(map(np.array_equal, nearer_a + nearer_b, own_a + own_b)):  # rows and columns alike
             own_a, own_b = nearer_a, nearer_b
@@ -412,10 +414,10 @@ def estimate_hierarchy(image: np.ndarray, view_a: ObjectView, view_b: ObjectView
     occluder = None if occluder_mask is None else occluder_mask[crop]
     distances = (colour.distance(pixels, lit_a), colour.distance(pixels, lit_b))
     contrast = colour.distance(lit_a, lit_b)
-    over = (surroundings.over_own_pixels(image, view_a, view_b, all_own_a, fit_a, fit_b, palette, occluder_mask,
-                                         params),
-            surroundings.over_own_pixels(image, view_b, view_a, all_own_b, fit_b, fit_a, palette, occluder_mask,
-                                         params))
+    over = (surroundings.over_own_pixels(view_a, view_b, all_own_a, own_means_a, fit_a, fit_b, palette,
+                                         occluder_mask, params),
+            surroundings.over_own_pixels(view_b, view_a, all_own_b, own_means_b, fit_b, fit_a, palette,
+                                         occluder_mask, params))
     palette_distance = surroundings.palette_distance(pixels, np.vstack([palette, *over]))
 
     def classify_and_decide(rivals=None):

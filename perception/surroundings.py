@@ -48,13 +48,14 @@ def palette(image: np.ndarray, union_mask: np.ndarray, occluder_mask: np.ndarray
     return _dominant_colours(samples.astype(np.float32), alike, params.palette_share * len(samples), params)
 
 
-def over_own_pixels(image: np.ndarray, view: ObjectView, other: ObjectView, own: tuple[np.ndarray, np.ndarray],
+def over_own_pixels(view: ObjectView, other: ObjectView, own: tuple[np.ndarray, np.ndarray], own_means: np.ndarray,
                     fit: TemplateFit, other_fit: TemplateFit, known: np.ndarray, occluder_mask: np.ndarray | None,
                     params: HierarchyParams) -> np.ndarray:
     """Up to ``palette_size`` colours (float32, Kx3) of a third body lying over the object's own
     pixels, where its fitted template does not explain them: a bar across the pair that reaches
     no farther than it, which the ring does not see. ``own``: the object's own samples
-    (template_fit.own_samples); ``fit``, ``other_fit``: the two templates' shifts, gains and
+    (template_fit.own_samples), ``own_means``: the frame's 3x3 mean colours there
+    (colour.patch_means); ``fit``, ``other_fit``: the two templates' shifts, gains and
     tolerances; ``known``: the palette (a colour it explains is not new); ``occluder_mask``: the
     robot's own pixels, left out as the ring leaves them out.
 
@@ -67,11 +68,10 @@ def over_own_pixels(image: np.ndarray, view: ObjectView, other: ObjectView, own:
     vote_margin of a colour either lit template shows (a region drawn too small leaves its
     object's pixels among the other's own, and they must still vote for it).
     """
-    seen = colour.patch_means(image, own)
     expected = colour.patch_means(view.appearance, _shifted_points(own, fit.shift_yx, view.mask.shape))
-    unexplained = colour.l1(seen - expected * fit.gain.astype(np.float32)) > fit.tolerance
+    unexplained = colour.l1(own_means - expected * fit.gain.astype(np.float32)) > fit.tolerance
     if len(known):
-        unexplained &= colour.l1_between(seen, known).min(axis=1) > params.palette_tolerance
+        unexplained &= colour.l1_between(own_means, known).min(axis=1) > params.palette_tolerance
     needed = max(params.min_side_votes_px, params.palette_share * own[0].size)
     if np.count_nonzero(unexplained) < needed:  # most estimates: nothing over the own pixels
         return np.zeros((0, 3), np.float32)
@@ -82,7 +82,7 @@ def over_own_pixels(image: np.ndarray, view: ObjectView, other: ObjectView, own:
     if occluder_mask is not None:
         inside &= ~occluder_mask[candidates]
     unexplained[unexplained] = inside
-    colours = seen[unexplained]
+    colours = own_means[unexplained]
     alike = colour.l1_between(colours, colours) <= params.palette_tolerance
     found = _dominant_colours(colours, alike, needed, params)
     if len(found) == 0:

@@ -64,11 +64,12 @@ def beyond_palette(own: tuple[np.ndarray, np.ndarray], image: np.ndarray, palett
     return ys[keep], xs[keep]
 
 
-def nearer_template_than_palette(own: tuple[np.ndarray, np.ndarray], image: np.ndarray, view: ObjectView,
+def nearer_template_than_palette(own: tuple[np.ndarray, np.ndarray], own_means: np.ndarray, view: ObjectView,
                                  gain: np.ndarray, palette: np.ndarray, margin: float) -> tuple[np.ndarray, np.ndarray]:
     """The samples (rows, columns) nearer the template lit by ``gain`` than every colour of the
     palette, by ``margin`` [grey levels, L1]: a sample's colour is the frame's mean over its 3x3
-    patch (a ninth of the noise's variance), the template's its own pixel's (it has no noise).
+    patch (``own_means``: colour.patch_means of the frame at ``own``; a ninth of the noise's
+    variance), the template's its own pixel's (it has no noise).
 
     Of an object's own samples, once those beyond_palette keeps have given a first light: a sheet
     whose colour lies near palette_tolerance of a bar's, either side, keeps beyond it only the
@@ -79,9 +80,8 @@ def nearer_template_than_palette(own: tuple[np.ndarray, np.ndarray], image: np.n
     ys, xs = own
     if len(palette) == 0 or ys.size == 0:
         return own
-    seen = colour.patch_means(image, own)
     expected = view.appearance[ys, xs] * gain.astype(np.float32)
-    keep = colour.l1_between(seen, palette).min(axis=1) > colour.l1(seen - expected) + margin
+    keep = colour.l1_between(own_means, palette).min(axis=1) > colour.l1(own_means - expected) + margin
     return ys[keep], xs[keep]
 
 

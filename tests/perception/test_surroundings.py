@@ -4,7 +4,7 @@ names, nor the pair's own."""
 
 import numpy as np
 
-from perception import surroundings, template_fit
+from perception import colour, surroundings, template_fit
 from perception.hierarchy import HierarchyParams
 from perception.template_fit import TemplateFit
 from tests.perception.synthetic import ARM_RGB, TABLE_RGB, compose, flat_view, rectangle
@@ -55,8 +55,8 @@ def _over_b(bar_rgb: tuple[int, int, int], occluder_mask: np.ndarray | None = No
     image = compose(SHEET_B, SHEET_A)
     image[55:98, 88:100] = bar_rgb
     own = template_fit.own_samples(SHEET_B, SHEET_A.mask, HierarchyParams().max_gain_samples)
-    return surroundings.over_own_pixels(image, SHEET_B, SHEET_A, own, UNLIT, UNLIT, np.zeros((0, 3), np.float32),
-                                        occluder_mask, HierarchyParams())
+    return surroundings.over_own_pixels(SHEET_B, SHEET_A, own, colour.patch_means(image, own), UNLIT, UNLIT,
+                                        np.zeros((0, 3), np.float32), occluder_mask, HierarchyParams())
 
 
 def test_a_colour_over_an_objects_own_pixels_that_its_template_does_not_explain_is_a_third_bodys():

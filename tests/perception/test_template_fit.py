@@ -4,7 +4,7 @@ and the shift and tolerance its template is matched at."""
 import numpy as np
 import pytest
 
-from perception import template_fit
+from perception import colour, template_fit
 from perception.hierarchy import HierarchyParams, ObjectView
 from tests.perception.synthetic import (
     ARM_RGB,
@@ -111,10 +111,12 @@ def test_own_samples_nearer_the_lit_template_than_the_palette_are_kept_and_none_
     image = with_noise(image, np.random.default_rng(3), 8.0)
     palette = np.array([ARM_RGB], np.float32)
     own = template_fit.own_samples(RED_SHEET, GREEN_SHEET.mask, 400)
-    ys, xs = template_fit.nearer_template_than_palette(own, image, RED_SHEET, np.ones(3), palette, 10.0)
+    ys, xs = template_fit.nearer_template_than_palette(own, colour.patch_means(image, own), RED_SHEET, np.ones(3),
+                                                       palette, 10.0)
     assert (ys >= 60).all() and len(ys) == np.count_nonzero(own[0] >= 60)
     grey = flat_view(rectangle(20, 60, 20, 100), ARM_RGB)
-    ys, _ = template_fit.nearer_template_than_palette(template_fit.own_samples(grey, None, 400), image, grey,
+    grey_own = template_fit.own_samples(grey, None, 400)
+    ys, _ = template_fit.nearer_template_than_palette(grey_own, colour.patch_means(image, grey_own), grey,
                                                       np.ones(3), palette, 10.0)
     assert len(ys) == 0
 
